@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled on purpose: PCL's VTK config looks for MPI::MPI_C and fails without it.
+project(pcl_haptic VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Haptic exploration point clouds to 3D shape models, on PCL")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PCL_HAPTIC_BUILD_TESTS "Build the GoogleTest suite and end-to-end tests" ON)
+option(PCL_HAPTIC_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(PCL_HAPTIC_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(PCL_HAPTIC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+# Only the PCL modules we use: pulling all of PCL costs minutes of configure and link time.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus search kdtree features segmentation)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(CLI11 2.0 REQUIRED)
+
+if(PCL_HAPTIC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings apply to our targets only, never to PCL's or Eigen's headers (they are SYSTEM includes).
+set(PCL_HAPTIC_WARNINGS -Wall -Wextra)
+
+add_subdirectory(pcl_haptic)
+add_subdirectory(tools)
+
+if(PCL_HAPTIC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install: headers, library, CMake package (find_package(pcl_haptic)) ----
+install(DIRECTORY pcl_haptic/include/ io/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
+install(TARGETS pcl_haptic EXPORT pcl_hapticTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(PCL_HAPTIC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_haptic)
+install(EXPORT pcl_hapticTargets NAMESPACE pcl_haptic:: DESTINATION ${PCL_HAPTIC_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/pcl_hapticConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_hapticConfig.cmake INSTALL_DESTINATION ${PCL_HAPTIC_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_hapticConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_hapticConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/pcl_hapticConfigVersion.cmake
+        DESTINATION ${PCL_HAPTIC_CMAKE_DIR})

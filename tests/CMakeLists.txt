@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: one executable per area, discovered into CTest test by test.
+function(pcl_haptic_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pcl_haptic GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${PCL_HAPTIC_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    PCL_HAPTIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PCL_HAPTIC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pcl_haptic_add_test(test_pcd_stream test_pcd_stream.cpp)
+pcl_haptic_add_test(test_outlier_removal test_outlier_removal.cpp)
+
+# End-to-end tests: the real tools on generated data, driven by shell scripts.
+function(pcl_haptic_add_e2e name)
+  add_test(NAME e2e.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${name}.sh)
+  set_tests_properties(e2e.${name} PROPERTIES ENVIRONMENT "PATH=$<TARGET_FILE_DIR:pcd_remove_outliers>:$ENV{PATH};E2E_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 300)
+endfunction()
+
+pcl_haptic_add_e2e(remove_outliers)
+
+if(PCL_HAPTIC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+if(PCL_HAPTIC_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,232 @@
+// The PCD layer: round trips of all three encodings through memory, files and PCL's own reader/writer, and every
+// kind of malformed input the reader must refuse with a message naming the input.
+#include "pcl_haptic/io/pcd_stream.h"
+
+#include <gtest/gtest.h>
+#include <pcl/common/io.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using pcl_haptic::io::InputError;
+using pcl_haptic::io::PCDEncoding;
+
+namespace {
+
+pcl::PointCloud<pcl::PointXYZINormal> randomCloud(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  pcl::PointCloud<pcl::PointXYZINormal> cloud;
+  for (std::size_t i = 0; i < n; ++i) {
+    pcl::PointXYZINormal p;
+    p.x = u(rng), p.y = u(rng), p.z = u(rng), p.intensity = static_cast<float>(i);
+    p.normal_x = u(rng), p.normal_y = u(rng), p.normal_z = u(rng), p.curvature = u(rng);
+    cloud.push_back(p);
+  }
+  return cloud;
+}
+
+std::string serialize(const pcl::PCLPointCloud2& blob, PCDEncoding enc) {
+  std::ostringstream os;
+  pcl_haptic::io::writePCD(os, blob, enc);
+  return os.str();
+}
+
+std::string errorOf(const std::string& bytes) {
+  pcl::PCLPointCloud2 out;
+  try {
+    pcl_haptic::io::parsePCD(bytes, "input.pcd", out);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("pcl_haptic_test_" + std::to_string(std::random_device{}()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+const char* kAsciiHeader =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+    "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+
+}  // namespace
+
+class EncodingTest : public ::testing::TestWithParam<PCDEncoding> {};
+
+TEST_P(EncodingTest, RoundTripKeepsEveryFieldExactly) {
+  const auto cloud = randomCloud(257, 7);
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  pcl::PCLPointCloud2 back;
+  pcl_haptic::io::parsePCD(serialize(blob, GetParam()), "mem", back);
+  pcl::PointCloud<pcl::PointXYZINormal> out;
+  pcl::fromPCLPointCloud2(back, out);
+  ASSERT_EQ(out.size(), cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    // ASCII carries 8 significant digits; binary encodings are bit-exact.
+    const float tol = GetParam() == PCDEncoding::ascii ? 1e-6f : 0.f;
+    EXPECT_NEAR(out[i].x, cloud[i].x, tol);
+    EXPECT_NEAR(out[i].z, cloud[i].z, tol);
+    EXPECT_EQ(out[i].intensity, cloud[i].intensity);
+    EXPECT_NEAR(out[i].normal_y, cloud[i].normal_y, tol);
+    EXPECT_NEAR(out[i].curvature, cloud[i].curvature, tol);
+  }
+}
+
+TEST_P(EncodingTest, FilesWeWriteArePCLsAndPCLsAreOurs) {
+  TempDir dir;
+  const auto cloud = randomCloud(100, 3);
+  const std::string ours = (dir.path / "ours.pcd").string();
+  pcl_haptic::io::writePCD(ours, cloud, GetParam());
+  pcl::PointCloud<pcl::PointXYZINormal> by_pcl;
+  ASSERT_EQ(pcl::io::loadPCDFile(ours, by_pcl), 0);
+  ASSERT_EQ(by_pcl.size(), cloud.size());
+  EXPECT_NEAR(by_pcl[42].y, cloud[42].y, 1e-6f);
+
+  const std::string theirs = (dir.path / "theirs.pcd").string();
+  pcl::PCDWriter writer;
+  if (GetParam() == PCDEncoding::ascii) writer.writeASCII(theirs, cloud);
+  if (GetParam() == PCDEncoding::binary) writer.writeBinary(theirs, cloud);
+  if (GetParam() == PCDEncoding::binary_compressed) writer.writeBinaryCompressed(theirs, cloud);
+  pcl::PointCloud<pcl::PointXYZINormal> by_us;
+  pcl_haptic::io::readPCD(theirs, by_us);
+  ASSERT_EQ(by_us.size(), cloud.size());
+  EXPECT_NEAR(by_us[0].x, cloud[0].x, 1e-6f);  // the first point is the one a missing seek would lose
+  EXPECT_NEAR(by_us[99].normal_z, cloud[99].normal_z, 1e-6f);
+}
+
+TEST_P(EncodingTest, EmptyCloudRoundTrips) {
+  pcl::PointCloud<pcl::PointXYZ> empty;
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(empty, blob);
+  pcl::PCLPointCloud2 back;
+  pcl_haptic::io::parsePCD(serialize(blob, GetParam()), "mem", back);
+  EXPECT_EQ(back.width * back.height, 0u);
+}
+
+TEST_P(EncodingTest, EveryTruncationIsRefusedNeverCrashes) {
+  const auto cloud = randomCloud(20, 5);
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  const std::string bytes = serialize(blob, GetParam());
+  const std::size_t header_end = bytes.find("DATA");
+  ASSERT_NE(header_end, std::string::npos);
+  // Cut everywhere inside the body: each cut must be an error, never a crash or a short cloud.
+  for (std::size_t cut = header_end + 20; cut + 1 < bytes.size(); cut += 7) {
+    const std::string message = errorOf(bytes.substr(0, cut));
+    if (GetParam() == PCDEncoding::ascii && message.empty()) {
+      // A cut inside the last number leaves a shorter but well-formed value; anything else must be refused.
+      continue;
+    }
+    EXPECT_NE(message.find("input.pcd"), std::string::npos) << "cut at " << cut << ": " << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEncodings, EncodingTest,
+                         ::testing::Values(PCDEncoding::ascii, PCDEncoding::binary, PCDEncoding::binary_compressed),
+                         [](const auto& info) { return pcl_haptic::io::toString(info.param); });
+
+TEST(PCDReader, RefusesWhatIsNotAPointCloud) {
+  EXPECT_NE(errorOf("").find("is empty"), std::string::npos);
+  EXPECT_NE(errorOf("hello world\n").find("input.pcd"), std::string::npos);
+  EXPECT_NE(errorOf(std::string(1000, '\0')).find("input.pcd"), std::string::npos);
+  EXPECT_NE(errorOf("ply\nformat ascii 1.0\nelement vertex 0\nend_header\n").find("input.pcd"), std::string::npos);
+}
+
+TEST(PCDReader, RefusesCloudsWithoutXYZ) {
+  const std::string no_z =
+      "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
+  EXPECT_NE(errorOf(no_z).find("'z'"), std::string::npos);
+  const std::string double_x =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 8 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(errorOf(double_x).find("4-byte float"), std::string::npos);
+}
+
+TEST(PCDReader, RefusesHeaderThatContradictsBody) {
+  // Header says 3 points, body has 2.
+  EXPECT_NE(errorOf(std::string(kAsciiHeader) + "1 2 3\n4 5 6\n").find("input.pcd"), std::string::npos);
+  // WIDTH x HEIGHT disagrees with POINTS.
+  std::string bad = kAsciiHeader;
+  bad.replace(bad.find("WIDTH 3"), 7, "WIDTH 4");
+  EXPECT_NE(errorOf(bad + "1 2 3\n4 5 6\n7 8 9\n").find("input.pcd"), std::string::npos);
+}
+
+TEST(PCDReader, RefusesAbsurdPointCountWithoutAllocatingIt) {
+  std::string huge = kAsciiHeader;
+  huge.replace(huge.find("POINTS 3"), 8, "POINTS 2000000000");
+  huge.replace(huge.find("WIDTH 3"), 7, "WIDTH 2000000000");
+  EXPECT_NE(errorOf(huge + "1 2 3\n").find("far more than the input holds"), std::string::npos);
+}
+
+TEST(PCDReader, ReadsAsciiFirstPointAndNaN) {
+  pcl::PCLPointCloud2 blob;
+  pcl_haptic::io::parsePCD(std::string(kAsciiHeader) + "1 2 3\nnan 5 6\n7 8 9\n", "mem", blob);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
+  ASSERT_EQ(cloud.size(), 3u);
+  EXPECT_EQ(cloud[0].x, 1.f);
+  EXPECT_TRUE(std::isnan(cloud[1].x));
+  EXPECT_EQ(pcl_haptic::io::removeNonFinitePoints(blob), 1u);
+  pcl::fromPCLPointCloud2(blob, cloud);
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_EQ(cloud[1].z, 9.f);
+}
+
+TEST(PCDReader, MissingFileIsNamed) {
+  pcl::PCLPointCloud2 blob;
+  try {
+    pcl_haptic::io::readPCD("/nonexistent/cloud.pcd", blob);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cloud.pcd"), std::string::npos);
+  }
+}
+
+TEST(RemoveNonFinite, KeepsOtherFieldsOfSurvivors) {
+  auto cloud = randomCloud(10, 1);
+  cloud[3].y = std::numeric_limits<float>::quiet_NaN();
+  cloud[7].z = std::numeric_limits<float>::infinity();
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  EXPECT_EQ(pcl_haptic::io::removeNonFinitePoints(blob), 2u);
+  pcl::PointCloud<pcl::PointXYZINormal> out;
+  pcl::fromPCLPointCloud2(blob, out);
+  ASSERT_EQ(out.size(), 8u);
+  EXPECT_EQ(out[3].intensity, 4.f);  // point 3 is gone: its successor moved up with its own fields
+  EXPECT_EQ(out[7].intensity, 9.f);
+  EXPECT_TRUE(out.is_dense);
+}
+
+TEST(AtomicWrite, FailedWriterLeavesTargetUntouched) {
+  TempDir dir;
+  const std::string target = (dir.path / "out.pcd").string();
+  { std::ofstream(target) << "previous"; }
+  EXPECT_THROW(pcl_haptic::io::writeFileAtomically(target,
+                                                   [](std::ostream& os) {
+                                                     os << "half";
+                                                     throw std::runtime_error("boom");
+                                                   }),
+               std::runtime_error);
+  std::ifstream in(target);
+  std::string content;
+  in >> content;
+  EXPECT_EQ(content, "previous");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()), 1);  // no temp left
+}
+
+TEST(AtomicWrite, UnwritableDirectoryIsAnError) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  cloud.push_back({1, 2, 3});
+  EXPECT_THROW(pcl_haptic::io::writePCD("/nonexistent/dir/out.pcd", cloud), std::runtime_error);
+}
