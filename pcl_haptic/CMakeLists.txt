@@ -7,7 +7,9 @@ set(PCL_HAPTIC_IO_SOURCES
 set(PCL_HAPTIC_FILTER_SOURCES
   src/filters/outlier_removal.cpp
 )
-set(PCL_HAPTIC_GEOMETRY_SOURCES)
+set(PCL_HAPTIC_GEOMETRY_SOURCES
+  src/geometry/superquadric.cpp
+)
 set(PCL_HAPTIC_FITTING_SOURCES)
 set(PCL_HAPTIC_SAC_SOURCES)
 
