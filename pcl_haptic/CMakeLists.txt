@@ -9,6 +9,9 @@ set(PCL_HAPTIC_FILTER_SOURCES
 )
 set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/superquadric.cpp
+  src/geometry/cube_grid.cpp
+  src/geometry/superquadric_sampling.cpp
+  src/geometry/synthetic_cloud.cpp
 )
 set(PCL_HAPTIC_FITTING_SOURCES)
 set(PCL_HAPTIC_SAC_SOURCES)
