@@ -12,6 +12,7 @@ set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/cube_grid.cpp
   src/geometry/superquadric_sampling.cpp
   src/geometry/synthetic_cloud.cpp
+  src/geometry/surface_distance.cpp
 )
 set(PCL_HAPTIC_FITTING_SOURCES)
 set(PCL_HAPTIC_SAC_SOURCES)
