@@ -3,6 +3,7 @@
 set(PCL_HAPTIC_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/io/src/pcd_stream.cpp
   ${PROJECT_SOURCE_DIR}/io/src/json_output.cpp
+  ${PROJECT_SOURCE_DIR}/io/src/mesh_output.cpp
 )
 set(PCL_HAPTIC_FILTER_SOURCES
   src/filters/outlier_removal.cpp
@@ -13,6 +14,7 @@ set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/superquadric_sampling.cpp
   src/geometry/synthetic_cloud.cpp
   src/geometry/surface_distance.cpp
+  src/geometry/superquadric_mesh.cpp
 )
 set(PCL_HAPTIC_FITTING_SOURCES)
 set(PCL_HAPTIC_SAC_SOURCES)

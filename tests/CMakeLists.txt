@@ -18,6 +18,7 @@ pcl_haptic_add_test(test_superquadric_function test_superquadric_function.cpp)
 pcl_haptic_add_test(test_superquadric_sampling test_superquadric_sampling.cpp)
 pcl_haptic_add_test(test_synthetic_cloud test_synthetic_cloud.cpp)
 pcl_haptic_add_test(test_surface_distance test_surface_distance.cpp)
+pcl_haptic_add_test(test_superquadric_mesh test_superquadric_mesh.cpp)
 
 # End-to-end tests: the real tools on generated data, driven by shell scripts.
 function(pcl_haptic_add_e2e name)

@@ -1,0 +1,23 @@
+/*
+ * Polygon meshes to files, by extension: legacy VTK (.vtk, ASCII, what pcl_viewer 1.13 opens) or binary PLY (.ply,
+ * for other viewers; pcl_viewer refuses PLY). Written atomically like every output of the toolkit.
+ */
+#pragma once
+
+#include <pcl/PolygonMesh.h>
+
+#include <string>
+
+namespace pcl_haptic {
+namespace io {
+
+/// Coordinates in .vtk files are written with this many significant digits (PCL's default, 5, rounds a 1 m object
+/// to 0.1 mm).
+constexpr unsigned kVtkPrecision = 9;
+
+/// Writes `mesh` to `path` (.vtk or .ply, case-insensitive) through a temporary file renamed onto `path`.
+/// Throws OutputError (naming the path) for another extension, an empty mesh or a failed write.
+void writeMesh(const std::string& path, const pcl::PolygonMesh& mesh);
+
+}  // namespace io
+}  // namespace pcl_haptic
