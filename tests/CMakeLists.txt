@@ -27,6 +27,7 @@ function(pcl_haptic_add_e2e name)
 endfunction()
 
 pcl_haptic_add_e2e(remove_outliers)
+pcl_haptic_add_e2e(sample_superquadric)
 
 if(PCL_HAPTIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

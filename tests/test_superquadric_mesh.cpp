@@ -224,6 +224,9 @@ TEST_F(MeshFiles, ClearErrorsAndNothingWritten) {
     EXPECT_NE(std::string(e.what()).find("m.obj"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find(".vtk or .ply"), std::string::npos);
   }
+  EXPECT_TRUE(io::isMeshFileName("a/b.PLY"));
+  EXPECT_FALSE(io::isMeshFileName("a.vtk/b"));
+  EXPECT_FALSE(io::isMeshFileName("-"));
   EXPECT_THROW(io::writeMesh(path("no/such/dir/m.vtk"), mesh), io::OutputError);
   EXPECT_THROW(io::writeMesh(path("no/such/dir/m.ply"), mesh), io::OutputError);
   EXPECT_THROW(io::writeMesh(path("empty.vtk"), pcl::PolygonMesh()), io::OutputError);

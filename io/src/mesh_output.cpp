@@ -24,9 +24,14 @@ std::string lowerExtension(const std::string& path) {
 
 }  // namespace
 
+bool isMeshFileName(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".vtk" || ext == ".ply";
+}
+
 void writeMesh(const std::string& path, const pcl::PolygonMesh& mesh) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".vtk" && ext != ".ply")
+  if (!isMeshFileName(path))
     throw OutputError(path + ": unknown mesh format (use a .vtk or .ply file name)");
   if (mesh.cloud.width * mesh.cloud.height == 0 || mesh.polygons.empty())
     throw OutputError(path + ": the mesh is empty");

@@ -15,6 +15,10 @@ namespace io {
 /// to 0.1 mm).
 constexpr unsigned kVtkPrecision = 9;
 
+/// True for names writeMesh accepts (ending in .vtk or .ply, case-insensitive): lets tools reject a bad name as a
+/// usage error before doing any work.
+bool isMeshFileName(const std::string& path);
+
 /// Writes `mesh` to `path` (.vtk or .ply, case-insensitive) through a temporary file renamed onto `path`.
 /// Throws OutputError (naming the path) for another extension, an empty mesh or a failed write.
 void writeMesh(const std::string& path, const pcl::PolygonMesh& mesh);
