@@ -134,12 +134,12 @@ TEST(SuperquadricMesh, EnclosedVolumeIsTheSuperellipsoidVolume) {
     const double exact = analyticVolume(sq);
     const double coarse = enclosedVolume(makeSuperquadricMesh(sq, {16, false}), sq.center);
     const double fine = enclosedVolume(makeSuperquadricMesh(sq, {64, false}), sq.center);
-    EXPECT_NEAR(fine / exact, 1.0, 5e-3) << "trial " << trial << " eps " << sq.epsilon.transpose();
+    EXPECT_NEAR(fine / exact, 1.0, 1e-3) << "trial " << trial << " eps " << sq.epsilon.transpose();
     EXPECT_LE(std::abs(fine - exact), std::abs(coarse - exact) + 1e-9) << "refining converges";
     // Tapering along one axis only keeps the volume: (1 + tx z / a3) integrates to 1 over the symmetric shape.
     Superquadric tapered = sq;
     tapered.taper = {0.7, 0};
-    EXPECT_NEAR(enclosedVolume(makeSuperquadricMesh(tapered, {64, false}), sq.center) / exact, 1.0, 5e-3);
+    EXPECT_NEAR(enclosedVolume(makeSuperquadricMesh(tapered, {64, false}), sq.center) / exact, 1.0, 1e-3);
   }
 }
 
