@@ -201,6 +201,22 @@ TEST(SyntheticCloud, RejectsBadOptions) {
   o = {};
   o.bottom_cut_fraction = 1;
   EXPECT_THROW(makeSyntheticCloud(sq, o, rng), std::invalid_argument);
+  o = {};
+  o.view = View::seed_region;
+  o.seed_keep_fraction = 1e-9;  // would need 3e11 samples
+  EXPECT_THROW(makeSyntheticCloud(sq, o, rng), std::invalid_argument);
   sq.epsilon = {3, 1};
   EXPECT_THROW(makeSyntheticCloud(sq, {}, rng), std::invalid_argument);
+}
+
+TEST(SyntheticCloud, ACutThatLeavesNothingFailsInsteadOfRunningForever) {
+  // The top 1e-12 of an octahedron's height holds ~1e-24 of its area: no sample lands there.
+  std::mt19937 rng(9);
+  Superquadric octahedron;
+  octahedron.epsilon = {2, 2};
+  SyntheticCloudOptions o;
+  o.points = 10;
+  o.view = View::bottom_cut;
+  o.bottom_cut_fraction = 1 - 1e-12;
+  EXPECT_THROW(makeSyntheticCloud(octahedron, o, rng), std::runtime_error);
 }

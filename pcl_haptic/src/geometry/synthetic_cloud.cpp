@@ -14,6 +14,10 @@ namespace pcl_haptic {
 
 namespace {
 
+/// Bound on the surface samples drawn for one cloud (a seed region of a tiny fraction, a cut leaving almost
+/// nothing): about a second and 50 MB, instead of an endless run.
+constexpr std::size_t kMaxSurfaceDraws = 2'000'000;
+
 /// Three draws in a defined order (the order of evaluating function arguments is unspecified in C++).
 template <typename Distribution>
 Eigen::Vector3d draw3(Distribution& d, std::mt19937& rng) {
@@ -34,6 +38,9 @@ void checkOptions(const Superquadric& truth, const SyntheticCloudOptions& o) {
     throw std::invalid_argument("makeSyntheticCloud: seed_keep_fraction must be in (0, 1]");
   if (!(o.bottom_cut_fraction >= 0 && o.bottom_cut_fraction < 1))
     throw std::invalid_argument("makeSyntheticCloud: bottom_cut_fraction must be in [0, 1)");
+  if (o.view == SyntheticCloudOptions::View::seed_region &&
+      static_cast<double>(o.points) / o.seed_keep_fraction > static_cast<double>(kMaxSurfaceDraws))
+    throw std::invalid_argument("makeSyntheticCloud: seed_keep_fraction too small for this many points");
 }
 
 /// The `keep` samples nearest `seed` out of `total` area-uniform samples.
@@ -56,15 +63,19 @@ std::vector<Eigen::Vector3d> aboveCut(const Superquadric& truth, std::size_t kee
   kept.reserve(keep);
   double acceptance = 0.5;  // first guess; refined from the batches drawn so far
   std::size_t drawn = 0;
-  for (int batch = 0; kept.size() < keep; ++batch) {
-    if (batch == 1000) throw std::runtime_error("makeSyntheticCloud: bottom cut leaves no surface");
+  while (kept.size() < keep) {
+    if (drawn >= kMaxSurfaceDraws)
+      throw std::runtime_error("makeSyntheticCloud: the bottom cut leaves too little of the surface (" +
+                               std::to_string(kept.size()) + " of " + std::to_string(keep) + " points after " +
+                               std::to_string(drawn) + " draws)");
     const std::size_t missing = keep - kept.size();
-    const auto n = static_cast<std::size_t>(std::ceil(1.1 * missing / std::max(acceptance, 1e-3))) + 8;
+    const double wanted = std::ceil(1.1 * static_cast<double>(missing) / acceptance) + 8;
+    const auto n = static_cast<std::size_t>(std::min(wanted, 1e6));
     for (const Eigen::Vector3d& p : sampleSurface(truth, n, rng)) {
       if (p.z() >= cut && kept.size() < keep) kept.push_back(p);
     }
     drawn += n;
-    acceptance = std::max(1e-3, static_cast<double>(kept.size()) / static_cast<double>(drawn));
+    acceptance = std::max(1e-7, static_cast<double>(kept.size()) / static_cast<double>(drawn));
   }
   return kept;
 }

@@ -44,7 +44,9 @@ struct SyntheticCloud {
 };
 
 /// Throws std::invalid_argument for an invalid truth (Superquadric::isValid), points == 0, a negative or
-/// non-finite noise or outlier fraction, seed_keep_fraction outside (0, 1] or bottom_cut_fraction outside [0, 1).
+/// non-finite noise or outlier fraction, seed_keep_fraction outside (0, 1] (or so small that points / fraction
+/// exceeds 2e6 draws) or bottom_cut_fraction outside [0, 1); std::runtime_error when 2e6 draws leave fewer than
+/// `points` above the bottom cut (a cut at the tip of a pointed shape).
 SyntheticCloud makeSyntheticCloud(const Superquadric& truth, const SyntheticCloudOptions& options, std::mt19937& rng);
 
 /// Random superquadric of the EMS benchmark protocol: eps1, eps2 uniform in [0.1, 2], a uniform in [0.5, 2.5],
