@@ -74,11 +74,11 @@ TEST(SyntheticCloud, SeedRegionKeepsTheRequestedFractionOfTheSurface) {
   for (int trial = 0; trial < 10; ++trial) {
     const Superquadric truth = randomSuperquadric(rng);
     SyntheticCloudOptions o;
-    o.points = 600;
+    o.points = 3000;  // of 5000 drawn: the kept fraction of the area is known to +-0.007 (1 sigma)
     o.view = View::seed_region;
     o.seed_keep_fraction = 0.6;
     const SyntheticCloud c = makeSyntheticCloud(truth, o, rng);
-    ASSERT_EQ(c.points.size(), 600u);
+    ASSERT_EQ(c.points.size(), 3000u);
     ASSERT_TRUE(c.seed_point.allFinite());
     EXPECT_NEAR(truth.insideOutside(c.seed_point), 1.0, 1e-6);
     double radius = 0;

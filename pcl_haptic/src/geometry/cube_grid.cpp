@@ -1,5 +1,7 @@
 #include "cube_grid.h"
 
+#include <map>
+#include <memory>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -43,6 +45,13 @@ CubeGrid::CubeGrid(int k) : k_(k) {
       }
     }
   }
+}
+
+const CubeGrid& cachedCubeGrid(int k) {
+  thread_local std::map<int, std::unique_ptr<const CubeGrid>> cache;  // per thread: no locking in OpenMP loops
+  auto& grid = cache[k];
+  if (!grid) grid = std::make_unique<const CubeGrid>(k);
+  return *grid;
 }
 
 }  // namespace detail

@@ -30,5 +30,8 @@ class CubeGrid {
   std::vector<std::array<int, 3>> triangles_;
 };
 
+/// The grid for k, built once per thread and kept (samplers call this for every draw; k <= 128 there).
+const CubeGrid& cachedCubeGrid(int k);
+
 }  // namespace detail
 }  // namespace pcl_haptic

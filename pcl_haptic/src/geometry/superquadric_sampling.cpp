@@ -16,10 +16,11 @@ double unitInsideOutside(const Eigen::Vector2d& eps, const Eigen::Vector3d& s) {
   return std::pow(xy, eps[1] / eps[0]) + std::pow(std::abs(s.z()), 2.0 / eps[0]);
 }
 
-/// Squares per cube face edge for n samples: about four samples per square at most, and enough squares that the
-/// map's variation inside one triangle stays small; bounded to keep the set-up cheap (< 1e5 vertices).
+/// Squares per cube face edge for n samples: k = 32 already keeps the map's variation inside a triangle small
+/// (uniformity measured in the tests and bench_superquadric_geometry); more for large n, about one vertex per
+/// sample, bounded to keep the set-up cheap (< 1e5 vertices). The set-up costs ~4 pow() per vertex.
 int gridCellsFor(std::size_t n) {
-  const double k = 2.0 * std::ceil(std::sqrt(static_cast<double>(n) / 6.0));
+  const double k = std::ceil(std::sqrt(static_cast<double>(n) / 6.0));
   return static_cast<int>(std::clamp(k, 32.0, 128.0));
 }
 
@@ -74,7 +75,7 @@ std::vector<Eigen::Vector3d> sampleSurface(const Superquadric& sq, std::size_t n
   if (!sq.isValid(&why)) throw std::invalid_argument("sampleSurface: invalid superquadric: " + why);
   std::vector<Eigen::Vector3d> out;
   if (n == 0) return out;
-  const detail::CubeGrid grid(gridCellsFor(n));
+  const detail::CubeGrid& grid = detail::cachedCubeGrid(gridCellsFor(n));
   std::vector<Eigen::Vector3d> surface(grid.vertices().size());
   for (std::size_t v = 0; v < surface.size(); ++v)
     surface[v] = radialSurfacePointCanonical(sq, grid.position(static_cast<int>(v)));
@@ -112,7 +113,7 @@ namespace pcl_haptic {
 
 Eigen::Vector3d extremeSurfacePoint(const Superquadric& sq, const Eigen::Vector3d& direction) {
   const int k = 32;  // coarse start: a linear function has no local maxima on a convex surface
-  const detail::CubeGrid grid(k);
+  const detail::CubeGrid& grid = detail::cachedCubeGrid(k);
   auto height = [&](const Eigen::Vector3d& s) { return direction.dot(radialSurfacePoint(sq, s)); };
   Eigen::Vector3d best = grid.position(0);
   double best_height = height(best);
