@@ -174,3 +174,27 @@ TEST(SuperquadricSampling, ExtremeSurfacePointIsTheSupportPoint) {
     }
   }
 }
+
+TEST(SuperquadricSampling, ProjectRadiallyIsTheFootOfTheRadialDistance) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> factor(0.2, 3.0), t(-0.6, 0.6);
+  for (int trial = 0; trial < 50; ++trial) {
+    Superquadric sq = randomSuperquadric(rng, false, false);
+    sq.center = {2, -1, 0.5};
+    for (const Eigen::Vector3d& on : sampleSurface(sq, 20, rng)) {
+      EXPECT_NEAR((projectRadially(sq, on) - on).norm(), 0, 1e-9 * sq.largestSemiAxis());
+      const Eigen::Vector3d p = sq.center + factor(rng) * (on - sq.center);
+      const Eigen::Vector3d foot = projectRadially(sq, p);
+      EXPECT_NEAR((foot - on).norm(), 0, 1e-9 * sq.largestSemiAxis()) << "same ray, same foot";
+      EXPECT_NEAR((p - foot).norm(), sq.radialDistance(p), 1e-6 * sq.largestSemiAxis());
+    }
+    sq.taper = {t(rng), t(rng)};
+    for (const Eigen::Vector3d& on : sampleSurface(sq, 20, rng)) {
+      EXPECT_NEAR((projectRadially(sq, on) - on).norm(), 0, 1e-9 * sq.largestSemiAxis());
+      const Eigen::Vector3d off = sq.center + 1.5 * (on - sq.center);
+      EXPECT_NEAR(sq.insideOutside(projectRadially(sq, off)), 1.0, 1e-6);
+    }
+  }
+  Superquadric unit;
+  EXPECT_NEAR((projectRadially(unit, unit.center) - Eigen::Vector3d::UnitZ()).norm(), 0, 1e-12);
+}

@@ -38,6 +38,15 @@ Eigen::Vector3d radialSurfacePointCanonical(const Superquadric& sq, const Eigen:
   return q;
 }
 
+Eigen::Vector3d projectRadially(const Superquadric& sq, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d q = sq.toCanonical(p);
+  Eigen::Vector3d u;
+  superquadric::untaper(sq.size.data(), sq.taper.data(), q.data(), u.data());
+  Eigen::Vector3d s = u.cwiseQuotient(sq.size);
+  if (!(s.cwiseAbs().maxCoeff() > 1e-300)) s = Eigen::Vector3d::UnitZ();
+  return radialSurfacePoint(sq, s);
+}
+
 Eigen::Vector3d surfaceNormal(const Superquadric& sq, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = sq.toCanonical(p);
   const Eigen::Vector3d& a = sq.size;
@@ -107,12 +116,10 @@ std::vector<Eigen::Vector3d> sampleSurface(const Superquadric& sq, std::size_t n
   return out;
 }
 
-}  // namespace pcl_haptic
-
-namespace pcl_haptic {
-
 Eigen::Vector3d extremeSurfacePoint(const Superquadric& sq, const Eigen::Vector3d& direction) {
-  const int k = 32;  // coarse start: a linear function has no local maxima on a convex surface
+  // Coarse start, then local refinement: a linear function has no local maxima on a convex surface (untapered
+  // superquadrics are convex for eps <= 2; moderate tapering keeps the best vertex in the global maximum's basin).
+  const int k = 32;
   const detail::CubeGrid& grid = detail::cachedCubeGrid(k);
   auto height = [&](const Eigen::Vector3d& s) { return direction.dot(radialSurfacePoint(sq, s)); };
   Eigen::Vector3d best = grid.position(0);

@@ -86,7 +86,7 @@ SyntheticCloud makeSyntheticCloud(const Superquadric& truth, const SyntheticClou
   checkOptions(truth, options);
   SyntheticCloud cloud;
   const double lowest = extremeSurfacePoint(truth, -Eigen::Vector3d::UnitZ()).z();
-  cloud.support_plane = Eigen::Vector4d(0, 0, 1, -lowest);
+  cloud.support_plane = Eigen::Vector4d(0, 0, 1, -lowest + 0.0);  // + 0.0: no "-0" in the JSON
 
   std::vector<Eigen::Vector3d> surface;
   switch (options.view) {

@@ -39,6 +39,12 @@ inline Eigen::Vector3d radialSurfacePoint(const Superquadric& sq, const Eigen::V
   return sq.fromCanonical(radialSurfacePointCanonical(sq, s));
 }
 
+/// The foot of the radial distance: the surface point on the ray from the centre through p, taken in the untapered
+/// canonical frame (tapering is undone as in superquadric::untaper, then re-applied). For an untapered shape
+/// |p - projectRadially(p)| equals |signedRadialDistance(p)|. A point at the centre goes to the pole +z. This is
+/// what a sample consensus model's projectPoints needs.
+Eigen::Vector3d projectRadially(const Superquadric& sq, const Eigen::Vector3d& p);
+
 /// The surface point farthest along `direction` (cloud frame, need not be unit): the support point, e.g. the lowest
 /// point of an object for direction -z. Grid search on the cube parameterisation refined by a pattern search;
 /// accurate to ~1e-9 of the size.
