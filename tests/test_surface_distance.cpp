@@ -86,15 +86,19 @@ TEST(SurfaceDistance, SuperquadricSymmetriesScoreNearZero) {
 }
 
 TEST(SurfaceDistance, Eps2DualityWithAQuarterTwistIsClose) {
-  // For a1 = a2 the near-square cross-section (eps2 = 0.1) equals the near-diamond one (eps2 = 1.9) turned by 45
-  // degrees and enlarged by sqrt(2): approximately, exactly only in the limit eps2 -> 0.
-  Superquadric square = shape({1, 1, 1.5}, {0.5, 0.1});
-  Superquadric diamond = shape({std::sqrt(2.0), std::sqrt(2.0), 1.5}, {0.5, 1.9});
-  diamond.rotation = rotZ(45);
-  EXPECT_LT(chamferScore(diamond, square), 0.02);
-  Superquadric untwisted = diamond;
-  untwisted.rotation.setIdentity();
-  EXPECT_GT(chamferScore(untwisted, square), 0.05);
+  // For a1 = a2 the cross-section with exponent eps2 is close to the one with 2 - eps2 turned by 45 degrees and
+  // enlarged by 2^((1 - eps2) / 2), which puts the dual's axis points on the original's corners (x = y).
+  // Approximate (exact for eps2 = 1 and in the limit eps2 -> 0); the fitter's multi-start relies on it.
+  for (double e2 : {0.1, 0.3, 0.5, 0.7}) {
+    const Superquadric section = shape({1, 1, 1.5}, {0.5, e2});
+    const double s = std::pow(2.0, (1 - e2) / 2);
+    Superquadric dual = shape({s, s, 1.5}, {0.5, 2 - e2});
+    dual.rotation = rotZ(45);
+    EXPECT_LT(chamferScore(dual, section, 2000), 0.01) << "eps2 " << e2;
+    Superquadric untwisted = dual;
+    untwisted.rotation.setIdentity();
+    EXPECT_GT(chamferScore(untwisted, section, 2000), 0.02) << "eps2 " << e2;
+  }
 }
 
 TEST(SurfaceDistance, InvariantToRigidTransformsAndScale) {
