@@ -115,6 +115,19 @@ TEST_P(EncodingTest, EmptyCloudRoundTrips) {
   EXPECT_EQ(back.width * back.height, 0u);
 }
 
+TEST_P(EncodingTest, EmptyFileReadsIntoAnEmptyTypedCloud) {
+  // The typed reader must not hand an empty cloud to pcl::fromPCLPointCloud2, which is undefined for it in PCL 1.13
+  // (scripts/test --sanitize aborts on it); a previous content of the output cloud must not survive either.
+  TempDir dir;
+  const std::string path = (dir.path / "empty.pcd").string();
+  pcl_haptic::io::writePCD(path, pcl::PointCloud<pcl::PointXYZ>(), GetParam());
+  pcl::PointCloud<pcl::PointXYZI> out;
+  out.push_back(pcl::PointXYZI(1.f));
+  pcl_haptic::io::readPCD(path, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(out.width * out.height, 0u);
+}
+
 TEST_P(EncodingTest, EveryTruncationIsRefusedNeverCrashes) {
   const auto cloud = randomCloud(20, 5);
   pcl::PCLPointCloud2 blob;

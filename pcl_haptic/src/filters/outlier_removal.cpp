@@ -13,10 +13,11 @@ namespace {
 
 template <typename Filter>
 OutlierSplit runSplit(Filter& filter, const pcl::PCLPointCloud2& cloud) {
+  OutlierSplit split;
+  // PCL 1.13's fromPCLPointCloud2 takes &points[0] even of an empty cloud: undefined behaviour (UBSan aborts on it).
+  if (std::size_t{cloud.width} * cloud.height == 0) return split;
   auto xyz = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   pcl::fromPCLPointCloud2(cloud, *xyz);
-  OutlierSplit split;
-  if (xyz->empty()) return split;
   filter.setInputCloud(xyz);
   filter.filter(split.kept);
   split.removed = *filter.getRemovedIndices();

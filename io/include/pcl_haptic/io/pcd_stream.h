@@ -54,6 +54,11 @@ template <typename PointT>
 void readPCD(const std::string& source, pcl::PointCloud<PointT>& cloud) {
   pcl::PCLPointCloud2 blob;
   readPCD(source, blob);
+  if (std::size_t{blob.width} * blob.height == 0) {  // PCL 1.13's conversion takes &points[0]: undefined if empty
+    cloud.clear();
+    cloud.header = blob.header;
+    return;
+  }
   pcl::fromPCLPointCloud2(blob, cloud);
 }
 
