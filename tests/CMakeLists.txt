@@ -15,6 +15,7 @@ endfunction()
 pcl_haptic_add_test(test_pcd_stream test_pcd_stream.cpp)
 pcl_haptic_add_test(test_outlier_removal test_outlier_removal.cpp)
 pcl_haptic_add_test(test_superquadric_function test_superquadric_function.cpp)
+pcl_haptic_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
 
 # End-to-end tests: the real tools on generated data, driven by shell scripts.
 function(pcl_haptic_add_e2e name)

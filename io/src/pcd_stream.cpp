@@ -165,6 +165,12 @@ void parsePCD(const std::string& bytes, const std::string& name, pcl::PCLPointCl
     fail(name, "header claims more data than memory holds");
   } catch (const std::length_error&) {
     fail(name, "header claims more data than memory holds");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // PCL's parser throws on some malformed lines instead of returning -1 (e.g. std::out_of_range for a "DATA" line
+    // without a value): that is a refusal of the input too, not an internal error.
+    fail(name, std::string("malformed PCD (") + e.what() + ")");
   }
   cloud.row_step = cloud.width * cloud.point_step;
 }
