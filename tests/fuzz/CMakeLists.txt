@@ -1,0 +1,23 @@
+# libFuzzer targets (clang only): configure a separate build dir, e.g. with scripts/fuzz, or by hand:
+#   cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPCL_HAPTIC_BUILD_FUZZERS=ON
+#   cmake --build build-fuzz --target fuzz_pcd_reader
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PCL_HAPTIC_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ "
+                      "-DCMAKE_C_COMPILER=clang; the compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+# libFuzzer is guided by coverage of the code under test, so the library gets the coverage instrumentation too
+# (fuzzer-no-link), and ASan + UBSan so that a memory error is a finding rather than silent corruption. The library
+# is static: whatever links it in this build dir must link the sanitizer runtimes as well.
+set(PCL_HAPTIC_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+target_compile_options(pcl_haptic PRIVATE ${PCL_HAPTIC_FUZZ_FLAGS})
+target_link_options(pcl_haptic INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
+
+function(pcl_haptic_add_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${PCL_HAPTIC_WARNINGS} ${PCL_HAPTIC_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE pcl_haptic)
+endfunction()
+
+pcl_haptic_add_fuzzer(fuzz_pcd_reader)
