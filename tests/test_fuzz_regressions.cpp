@@ -66,6 +66,13 @@ TEST(FuzzRegressions, DataKeywordWithoutSpaceIsRefused) {
   EXPECT_EQ(parse(file), Outcome::refused);
 }
 
+TEST(FuzzRegressions, PointCountBeyondLongLongIsRefused) {
+  // "POINTS 11e300": the size check refused it, but formatting the count for its message cast 1.1e301 to long long
+  // (undefined; UBSan aborted).
+  const fs::path file = fs::path(PCL_HAPTIC_TEST_DATA_DIR) / "fuzz_regressions" / "points_count_beyond_long_long.pcd";
+  EXPECT_EQ(parse(file), Outcome::refused);
+}
+
 TEST(FuzzSeedCorpus, ValidSeedsParseAndBrokenOnesAreRefused) {
   // The seeds are only useful if they are what their names say (tests/fuzz/make-corpus.sh writes them).
   const auto files = filesIn(fs::path(PCL_HAPTIC_TEST_DATA_DIR) / ".." / "fuzz" / "corpus");

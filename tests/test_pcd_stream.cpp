@@ -179,7 +179,12 @@ TEST(PCDReader, RefusesAbsurdPointCountWithoutAllocatingIt) {
   std::string huge = kAsciiHeader;
   huge.replace(huge.find("POINTS 3"), 8, "POINTS 2000000000");
   huge.replace(huge.find("WIDTH 3"), 7, "WIDTH 2000000000");
-  EXPECT_NE(errorOf(huge + "1 2 3\n").find("far more than the input holds"), std::string::npos);
+  EXPECT_NE(errorOf(huge + "1 2 3\n").find("claims 2000000000 points, far more than the input holds"),
+            std::string::npos);
+  // A count beyond any integer type is reported as written, not cast (which was undefined: found by the fuzzer).
+  std::string absurd = kAsciiHeader;
+  absurd.replace(absurd.find("POINTS 3"), 8, "POINTS 1e300");
+  EXPECT_NE(errorOf(absurd + "1 2 3\n").find("claims 1e+300 points"), std::string::npos);
 }
 
 TEST(PCDReader, ReadsAsciiFirstPointAndNaN) {

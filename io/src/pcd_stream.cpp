@@ -62,9 +62,13 @@ void checkClaimedSize(const std::string& bytes, const std::string& name) {
   for (std::size_t i = 0; i < sizes.size(); ++i) point_step += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
   const double claimed = points * point_step;
   const double possible = 128.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0;
-  if (!(points >= 0) || claimed > possible || claimed > static_cast<double>(kMaxPCDBytes))
-    fail(name, "header claims " + std::to_string(static_cast<long long>(points)) +
-                   " points, far more than the input holds (truncated or corrupt file)");
+  if (!(points >= 0) || claimed > possible || claimed > static_cast<double>(kMaxPCDBytes)) {
+    // Only a count in range may become an integer: casting 1e300 (or NaN) to long long is undefined.
+    std::ostringstream count;
+    count.imbue(std::locale::classic());
+    if (points >= 0 && points < 1e15) count << static_cast<long long>(points); else count << points;
+    fail(name, "header claims " + count.str() + " points, far more than the input holds (truncated or corrupt file)");
+  }
 }
 
 const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& cloud, const std::string& field_name) {
