@@ -187,6 +187,36 @@ TEST(PCDReader, RefusesAbsurdPointCountWithoutAllocatingIt) {
   EXPECT_NE(errorOf(absurd + "1 2 3\n").find("claims 1e+300 points"), std::string::npos);
 }
 
+TEST(PCDReader, BoundsPCLsAllocationTheWayPCLReadsTheHeader) {
+  // PCL sizes its buffer at the POINTS line from rules looser than the format; each of these made it allocate
+  // gigabytes (or read out of bounds) before anything checked the body.
+  const std::string body = "DATA ascii\n1 2 3\n";
+  // FIELDS without SIZE: PCL assumes 4 bytes per field (found by the fuzzer).
+  EXPECT_NE(errorOf("FIELDS x y z a b c d e\nPOINTS 21474836474\n" + body).find("far more than the input holds"),
+            std::string::npos);
+  // Keywords match by prefix.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTSX 2000000000\n" + body).find("far more"),
+            std::string::npos);
+  // Header lines after DATA are still header lines to PCL.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\nPOINTS 2000000000\n1 2 3\n")
+                .find("more than one POINTS"),
+            std::string::npos);
+  // A negative SIZE wraps PCL's point_step to ~4 GiB, even for one point.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 -9\nTYPE F F F\nPOINTS 1\n" + body).find("negative or invalid SIZE"),
+            std::string::npos);
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nPOINTS 1\n" + body).find("invalid COUNT"),
+            std::string::npos);
+  // A second FIELDS line with more fields makes PCL index its SIZE table out of bounds.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nFIELDS a b c d e f\nTYPE F F F F F F\nPOINTS 1\n" + body)
+                .find("more than one FIELDS"),
+            std::string::npos);
+  // WIDTH x HEIGHT = 65536 x 65537 wraps to POINTS 65536 in PCL's 32-bit check; we must not allocate 51 GB for it.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 65536\nHEIGHT 65537\n"
+                    "POINTS 65536\n" + body)
+                .find("WIDTH x HEIGHT (65536 x 65537)"),
+            std::string::npos);
+}
+
 TEST(PCDReader, ReadsAsciiFirstPointAndNaN) {
   pcl::PCLPointCloud2 blob;
   pcl_haptic::io::parsePCD(std::string(kAsciiHeader) + "1 2 3\nnan 5 6\n7 8 9\n", "mem", blob);

@@ -33,42 +33,64 @@ std::string slurp(std::istream& is, const std::string& name) {
   return bytes;
 }
 
+// At most how many bytes a body in `bytes` can decode to (an LZF block expands at most ~100x).
+double decodableBytes(const std::string& bytes) { return 128.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0; }
+
+bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
 // PCL's readHeader allocates POINTS x point_step bytes as soon as it meets the POINTS line, before it knows whether
-// the body exists: a 40-byte file that claims 10^10 points would exhaust memory. This scan only bounds that
-// allocation by what the input could hold (an LZF block expands at most ~100x); PCL still does the parsing.
+// the body exists: a 40-byte file that claims 10^10 points would exhaust memory. This scan bounds that allocation by
+// what the input could hold, following PCL 1.13's own reading rules (checked against it), which are looser than the
+// format: keywords match by prefix ("POINTSx"), FIELDS alone means 4 bytes per field, lines after DATA are still
+// read as header lines until one is not a keyword, and a negative SIZE or COUNT wraps point_step to ~4 GiB. It also
+// refuses repeated keywords: a second FIELDS line makes PCL read its SIZE table out of bounds. PCL still does the
+// parsing.
 void checkClaimedSize(const std::string& bytes, const std::string& name) {
-  std::istringstream header(bytes.substr(0, std::min<std::size_t>(bytes.size(), 64 * 1024)));
+  std::istringstream header(bytes);
   header.imbue(std::locale::classic());
-  std::vector<double> sizes, counts;
-  double points = 0;
+  std::vector<double> sizes;
+  double points = 0, point_step = 0;
+  std::vector<std::string> seen;
   std::string line;
   while (std::getline(header, line)) {
+    if (line.empty()) continue;
     std::istringstream words(line);
     words.imbue(std::locale::classic());
     std::string key;
-    words >> key;
-    std::vector<double>* target = key == "SIZE" ? &sizes : key == "COUNT" ? &counts : nullptr;
-    if (target) {
-      target->clear();
-      double v;
-      while (words >> v) target->push_back(v);
-    } else if (key == "POINTS") {
-      words >> points;
-    } else if (key == "DATA") {
-      break;
+    if (!(words >> key)) break;
+    if (key[0] == '#' || startsWith(key, "VERSION")) continue;
+    const char* keyword = nullptr;
+    for (const char* k : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+      if (startsWith(key, k)) keyword = std::strcmp(k, "COLUMNS") == 0 ? "FIELDS" : k;
+    if (!keyword) break;  // where PCL stops reading the header
+    if (std::find(seen.begin(), seen.end(), keyword) != seen.end())
+      fail(name, std::string("header has more than one ") + keyword + " line (corrupt file)");
+    seen.emplace_back(keyword);
+    std::vector<double> values;  // PCL reads integers; strtod reads at least as much, so the bound stays safe
+    for (std::string token; words >> token;) values.push_back(std::strtod(token.c_str(), nullptr));
+    const bool negative = std::any_of(values.begin(), values.end(), [](double v) { return !(v >= 0); });
+    if (std::strcmp(keyword, "FIELDS") == 0) {
+      point_step = std::max(point_step, 4.0 * static_cast<double>(values.size()));
+    } else if (std::strcmp(keyword, "SIZE") == 0 || std::strcmp(keyword, "COUNT") == 0) {
+      if (negative) fail(name, std::string("header has a negative or invalid ") + keyword);
+      if (keyword[0] == 'S') sizes = values;
+      double step = 0;
+      for (std::size_t i = 0; i < values.size(); ++i)
+        step += keyword[0] == 'S' ? values[i] : values[i] * (i < sizes.size() ? sizes[i] : 4.0);
+      point_step = std::max(point_step, step);
+    } else if (std::strcmp(keyword, "POINTS") == 0 && !values.empty()) {
+      points = values[0];
     }
   }
-  double point_step = 0;
-  for (std::size_t i = 0; i < sizes.size(); ++i) point_step += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
   const double claimed = points * point_step;
-  const double possible = 128.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0;
-  if (!(points >= 0) || claimed > possible || claimed > static_cast<double>(kMaxPCDBytes)) {
+  if (!(points >= 0) || claimed > decodableBytes(bytes) || claimed > static_cast<double>(kMaxPCDBytes)) {
     // Only a count in range may become an integer: casting 1e300 (or NaN) to long long is undefined.
     std::ostringstream count;
     count.imbue(std::locale::classic());
     if (points >= 0 && points < 1e15) count << static_cast<long long>(points); else count << points;
     fail(name, "header claims " + count.str() + " points, far more than the input holds (truncated or corrupt file)");
   }
+  if (point_step > double{1 << 24}) fail(name, "header describes points of more than 16 MiB each (corrupt file)");
 }
 
 const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& cloud, const std::string& field_name) {
@@ -98,6 +120,10 @@ void checkLayout(const pcl::PCLPointCloud2& cloud, const std::string& name) {
 void parseBody(const std::string& bytes, const std::string& name, pcl::PCLPointCloud2& cloud, int pcd_version,
                int data_type, unsigned int data_idx) {
   pcl::PCDReader reader;
+  // WIDTH x HEIGHT may disagree with POINTS when their product wraps in PCL's 32-bit check: bound it again.
+  if (static_cast<double>(cloud.width) * cloud.height * cloud.point_step > decodableBytes(bytes))
+    fail(name, "header's WIDTH x HEIGHT (" + std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
+                   ") is far more than the input holds (truncated or corrupt file)");
   const std::size_t expected = static_cast<std::size_t>(cloud.width) * cloud.height * cloud.point_step;
   if (cloud.data.size() != expected) cloud.data.resize(expected);
   if (data_type == 0) {
