@@ -166,6 +166,13 @@ TEST(PCDReader, RefusesCloudsWithoutXYZ) {
   EXPECT_NE(errorOf(double_x).find("4-byte float"), std::string::npos);
 }
 
+TEST(PCDReader, RefusesFieldsThatShareBytes) {
+  // No TYPE line: PCL keeps every field a float, and SIZE 0 puts y on x's bytes (found by the fuzzer: the cloud
+  // parsed with y == x, and our own binary writer could not express it).
+  const std::string overlapping = "FIELDS x y z\nSIZE 0 4 4\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(errorOf(overlapping).find("fields 'x' and 'y' overlap"), std::string::npos);
+}
+
 TEST(PCDReader, RefusesHeaderThatContradictsBody) {
   // Header says 3 points, body has 2.
   EXPECT_NE(errorOf(std::string(kAsciiHeader) + "1 2 3\n4 5 6\n").find("input.pcd"), std::string::npos);

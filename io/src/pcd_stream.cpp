@@ -109,6 +109,16 @@ void checkLayout(const pcl::PCLPointCloud2& cloud, const std::string& name) {
     if (static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(size) * f.count > cloud.point_step)
       fail(name, "field '" + f.name + "' lies outside the point (SIZE/COUNT inconsistent)");
   }
+  // Fields must not share bytes: with "SIZE 0 4 4" and no TYPE line PCL keeps x and y as floats at offset 0, so
+  // y would silently read x's value.
+  std::vector<const pcl::PCLPointField*> by_offset;
+  for (const auto& f : cloud.fields) by_offset.push_back(&f);
+  std::sort(by_offset.begin(), by_offset.end(), [](auto* a, auto* b) { return a->offset < b->offset; });
+  for (std::size_t i = 1; i < by_offset.size(); ++i) {
+    const auto& prev = *by_offset[i - 1];
+    if (prev.offset + static_cast<std::uint64_t>(pcl::getFieldSize(prev.datatype)) * prev.count > by_offset[i]->offset)
+      fail(name, "fields '" + prev.name + "' and '" + by_offset[i]->name + "' overlap (SIZE/TYPE/COUNT inconsistent)");
+  }
   for (const char* axis : {"x", "y", "z"}) {
     const pcl::PCLPointField* f = findField(cloud, axis);
     if (!f) fail(name, std::string("has no '") + axis + "' field (x, y and z are required)");
