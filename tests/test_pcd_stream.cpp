@@ -166,6 +166,40 @@ TEST(PCDReader, RefusesCloudsWithoutXYZ) {
   EXPECT_NE(errorOf(double_x).find("4-byte float"), std::string::npos);
 }
 
+TEST_P(EncodingTest, BodyBytesThatLookLikeHeaderLinesAreData) {
+  // PCL's readHeader keeps reading lines after DATA as long as they are comments or keywords: a binary point whose
+  // bytes spell "#\nFIELDS q\nPOINTS 9\n" re-defined the header (found by the fuzzer's write/read round trip).
+  // The reader hands PCL the header alone, so these bytes stay point data.
+  const std::string text = "#\nFIELDS q\nPOINTS 9\n";  // 20 bytes: x y z (3 finite floats) and an 8-byte tag
+  pcl::PCLPointCloud2 blob;
+  blob.width = 1;
+  blob.height = 1;
+  blob.point_step = 20;
+  blob.row_step = 20;
+  for (const char* axis : {"x", "y", "z"}) {
+    pcl::PCLPointField f;
+    f.name = axis;
+    f.offset = static_cast<std::uint32_t>(4 * blob.fields.size());
+    f.datatype = pcl::PCLPointField::FLOAT32;
+    f.count = 1;
+    blob.fields.push_back(f);
+  }
+  pcl::PCLPointField tag;
+  tag.name = "tag";
+  tag.offset = 12;
+  tag.datatype = pcl::PCLPointField::UINT8;
+  tag.count = 8;
+  blob.fields.push_back(tag);
+  blob.data.assign(text.begin(), text.end());
+  pcl::PCLPointCloud2 back;
+  pcl_haptic::io::parsePCD(serialize(blob, GetParam()), "mem", back);
+  ASSERT_EQ(back.fields.size(), 4u);
+  if (GetParam() != PCDEncoding::ascii) {
+    EXPECT_EQ(back.data, blob.data);  // ASCII rounds the floats
+  }
+  EXPECT_EQ(back.width * back.height, 1u);
+}
+
 TEST(PCDReader, RefusesFieldsThatShareBytes) {
   // No TYPE line: PCL keeps every field a float, and SIZE 0 puts y on x's bytes (found by the fuzzer: the cloud
   // parsed with y == x, and our own binary writer could not express it).
@@ -204,8 +238,8 @@ TEST(PCDReader, BoundsPCLsAllocationTheWayPCLReadsTheHeader) {
   // Keywords match by prefix.
   EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTSX 2000000000\n" + body).find("far more"),
             std::string::npos);
-  // Header lines after DATA are still header lines to PCL.
-  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\nPOINTS 2000000000\n1 2 3\n")
+  // Keywords may not repeat (PCL would take the last POINTS).
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nPOINTS 2000000000\n" + body)
                 .find("more than one POINTS"),
             std::string::npos);
   // A negative SIZE wraps PCL's point_step to ~4 GiB, even for one point.

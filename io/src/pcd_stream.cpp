@@ -41,11 +41,11 @@ bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefi
 // PCL's readHeader allocates POINTS x point_step bytes as soon as it meets the POINTS line, before it knows whether
 // the body exists: a 40-byte file that claims 10^10 points would exhaust memory. This scan bounds that allocation by
 // what the input could hold, following PCL 1.13's own reading rules (checked against it), which are looser than the
-// format: keywords match by prefix ("POINTSx"), FIELDS alone means 4 bytes per field, lines after DATA are still
-// read as header lines until one is not a keyword, and a negative SIZE or COUNT wraps point_step to ~4 GiB. It also
-// refuses repeated keywords: a second FIELDS line makes PCL read its SIZE table out of bounds. PCL still does the
-// parsing.
-void checkClaimedSize(const std::string& bytes, const std::string& name) {
+// format: keywords match by prefix ("POINTSx"), FIELDS alone means 4 bytes per field, and a negative SIZE or COUNT
+// wraps point_step to ~4 GiB. It also refuses repeated keywords: a second FIELDS line makes PCL read its SIZE table
+// out of bounds. PCL still does the parsing. Returns where the header ends (just after the DATA line): PCL would
+// go on reading body bytes as header lines after DATA, so parsePCD hands it the header alone.
+std::size_t checkClaimedSize(const std::string& bytes, const std::string& name) {
   std::istringstream header(bytes);
   header.imbue(std::locale::classic());
   std::vector<double> sizes;
@@ -66,6 +66,7 @@ void checkClaimedSize(const std::string& bytes, const std::string& name) {
     if (std::find(seen.begin(), seen.end(), keyword) != seen.end())
       fail(name, std::string("header has more than one ") + keyword + " line (corrupt file)");
     seen.emplace_back(keyword);
+    if (std::strcmp(keyword, "DATA") == 0) break;
     std::vector<double> values;  // PCL reads integers; strtod reads at least as much, so the bound stays safe
     for (std::string token; words >> token;) values.push_back(std::strtod(token.c_str(), nullptr));
     const bool negative = std::any_of(values.begin(), values.end(), [](double v) { return !(v >= 0); });
@@ -91,6 +92,8 @@ void checkClaimedSize(const std::string& bytes, const std::string& name) {
     fail(name, "header claims " + count.str() + " points, far more than the input holds (truncated or corrupt file)");
   }
   if (point_step > double{1 << 24}) fail(name, "header describes points of more than 16 MiB each (corrupt file)");
+  const auto consumed = header.tellg();
+  return consumed < 0 ? bytes.size() : static_cast<std::size_t>(consumed);
 }
 
 const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& cloud, const std::string& field_name) {
@@ -187,14 +190,14 @@ std::string toString(PCDEncoding encoding) {
 
 void parsePCD(const std::string& bytes, const std::string& name, pcl::PCLPointCloud2& cloud) {
   if (bytes.empty()) fail(name, "is empty");
-  checkClaimedSize(bytes, name);
+  const std::size_t header_end = checkClaimedSize(bytes, name);
   cloud = pcl::PCLPointCloud2();
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int pcd_version = 0, data_type = 0;
   unsigned int data_idx = 0;
   try {
-    std::istringstream is(bytes, std::ios::binary);
+    std::istringstream is(bytes.substr(0, header_end), std::ios::binary);
     pcl::PCDReader reader;
     if (reader.readHeader(is, cloud, origin, orientation, pcd_version, data_type, data_idx) < 0)
       fail(name, "not a valid PCD header");
