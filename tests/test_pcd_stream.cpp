@@ -115,6 +115,19 @@ TEST_P(EncodingTest, EmptyCloudRoundTrips) {
   EXPECT_EQ(back.width * back.height, 0u);
 }
 
+TEST_P(EncodingTest, EmptyFileReadsIntoAnEmptyTypedCloud) {
+  // The typed reader must not hand an empty cloud to pcl::fromPCLPointCloud2, which is undefined for it in PCL 1.13
+  // (scripts/test --sanitize aborts on it); a previous content of the output cloud must not survive either.
+  TempDir dir;
+  const std::string path = (dir.path / "empty.pcd").string();
+  pcl_haptic::io::writePCD(path, pcl::PointCloud<pcl::PointXYZ>(), GetParam());
+  pcl::PointCloud<pcl::PointXYZI> out;
+  out.push_back(pcl::PointXYZI(1.f));
+  pcl_haptic::io::readPCD(path, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(out.width * out.height, 0u);
+}
+
 TEST_P(EncodingTest, EveryTruncationIsRefusedNeverCrashes) {
   const auto cloud = randomCloud(20, 5);
   pcl::PCLPointCloud2 blob;
@@ -153,6 +166,47 @@ TEST(PCDReader, RefusesCloudsWithoutXYZ) {
   EXPECT_NE(errorOf(double_x).find("4-byte float"), std::string::npos);
 }
 
+TEST_P(EncodingTest, BodyBytesThatLookLikeHeaderLinesAreData) {
+  // PCL's readHeader keeps reading lines after DATA as long as they are comments or keywords: a binary point whose
+  // bytes spell "#\nFIELDS q\nPOINTS 9\n" re-defined the header (found by the fuzzer's write/read round trip).
+  // The reader hands PCL the header alone, so these bytes stay point data.
+  const std::string text = "#\nFIELDS q\nPOINTS 9\n";  // 20 bytes: x y z (3 finite floats) and an 8-byte tag
+  pcl::PCLPointCloud2 blob;
+  blob.width = 1;
+  blob.height = 1;
+  blob.point_step = 20;
+  blob.row_step = 20;
+  for (const char* axis : {"x", "y", "z"}) {
+    pcl::PCLPointField f;
+    f.name = axis;
+    f.offset = static_cast<std::uint32_t>(4 * blob.fields.size());
+    f.datatype = pcl::PCLPointField::FLOAT32;
+    f.count = 1;
+    blob.fields.push_back(f);
+  }
+  pcl::PCLPointField tag;
+  tag.name = "tag";
+  tag.offset = 12;
+  tag.datatype = pcl::PCLPointField::UINT8;
+  tag.count = 8;
+  blob.fields.push_back(tag);
+  blob.data.assign(text.begin(), text.end());
+  pcl::PCLPointCloud2 back;
+  pcl_haptic::io::parsePCD(serialize(blob, GetParam()), "mem", back);
+  ASSERT_EQ(back.fields.size(), 4u);
+  if (GetParam() != PCDEncoding::ascii) {
+    EXPECT_EQ(back.data, blob.data);  // ASCII rounds the floats
+  }
+  EXPECT_EQ(back.width * back.height, 1u);
+}
+
+TEST(PCDReader, RefusesFieldsThatShareBytes) {
+  // No TYPE line: PCL keeps every field a float, and SIZE 0 puts y on x's bytes (found by the fuzzer: the cloud
+  // parsed with y == x, and our own binary writer could not express it).
+  const std::string overlapping = "FIELDS x y z\nSIZE 0 4 4\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(errorOf(overlapping).find("fields 'x' and 'y' overlap"), std::string::npos);
+}
+
 TEST(PCDReader, RefusesHeaderThatContradictsBody) {
   // Header says 3 points, body has 2.
   EXPECT_NE(errorOf(std::string(kAsciiHeader) + "1 2 3\n4 5 6\n").find("input.pcd"), std::string::npos);
@@ -166,7 +220,42 @@ TEST(PCDReader, RefusesAbsurdPointCountWithoutAllocatingIt) {
   std::string huge = kAsciiHeader;
   huge.replace(huge.find("POINTS 3"), 8, "POINTS 2000000000");
   huge.replace(huge.find("WIDTH 3"), 7, "WIDTH 2000000000");
-  EXPECT_NE(errorOf(huge + "1 2 3\n").find("far more than the input holds"), std::string::npos);
+  EXPECT_NE(errorOf(huge + "1 2 3\n").find("claims 2000000000 points, far more than the input holds"),
+            std::string::npos);
+  // A count beyond any integer type is reported as written, not cast (which was undefined: found by the fuzzer).
+  std::string absurd = kAsciiHeader;
+  absurd.replace(absurd.find("POINTS 3"), 8, "POINTS 1e300");
+  EXPECT_NE(errorOf(absurd + "1 2 3\n").find("claims 1e+300 points"), std::string::npos);
+}
+
+TEST(PCDReader, BoundsPCLsAllocationTheWayPCLReadsTheHeader) {
+  // PCL sizes its buffer at the POINTS line from rules looser than the format; each of these made it allocate
+  // gigabytes (or read out of bounds) before anything checked the body.
+  const std::string body = "DATA ascii\n1 2 3\n";
+  // FIELDS without SIZE: PCL assumes 4 bytes per field (found by the fuzzer).
+  EXPECT_NE(errorOf("FIELDS x y z a b c d e\nPOINTS 21474836474\n" + body).find("far more than the input holds"),
+            std::string::npos);
+  // Keywords match by prefix.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTSX 2000000000\n" + body).find("far more"),
+            std::string::npos);
+  // Keywords may not repeat (PCL would take the last POINTS).
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nPOINTS 2000000000\n" + body)
+                .find("more than one POINTS"),
+            std::string::npos);
+  // A negative SIZE wraps PCL's point_step to ~4 GiB, even for one point.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 -9\nTYPE F F F\nPOINTS 1\n" + body).find("negative or invalid SIZE"),
+            std::string::npos);
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nPOINTS 1\n" + body).find("invalid COUNT"),
+            std::string::npos);
+  // A second FIELDS line with more fields makes PCL index its SIZE table out of bounds.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nFIELDS a b c d e f\nTYPE F F F F F F\nPOINTS 1\n" + body)
+                .find("more than one FIELDS"),
+            std::string::npos);
+  // WIDTH x HEIGHT = 65536 x 65537 wraps to POINTS 65536 in PCL's 32-bit check; we must not allocate 51 GB for it.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 65536\nHEIGHT 65537\n"
+                    "POINTS 65536\n" + body)
+                .find("WIDTH x HEIGHT (65536 x 65537)"),
+            std::string::npos);
 }
 
 TEST(PCDReader, ReadsAsciiFirstPointAndNaN) {

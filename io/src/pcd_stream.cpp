@@ -33,38 +33,67 @@ std::string slurp(std::istream& is, const std::string& name) {
   return bytes;
 }
 
+// At most how many bytes a body in `bytes` can decode to (an LZF block expands at most ~100x).
+double decodableBytes(const std::string& bytes) { return 128.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0; }
+
+bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
 // PCL's readHeader allocates POINTS x point_step bytes as soon as it meets the POINTS line, before it knows whether
-// the body exists: a 40-byte file that claims 10^10 points would exhaust memory. This scan only bounds that
-// allocation by what the input could hold (an LZF block expands at most ~100x); PCL still does the parsing.
-void checkClaimedSize(const std::string& bytes, const std::string& name) {
-  std::istringstream header(bytes.substr(0, std::min<std::size_t>(bytes.size(), 64 * 1024)));
+// the body exists: a 40-byte file that claims 10^10 points would exhaust memory. This scan bounds that allocation by
+// what the input could hold, following PCL 1.13's own reading rules (checked against it), which are looser than the
+// format: keywords match by prefix ("POINTSx"), FIELDS alone means 4 bytes per field, and a negative SIZE or COUNT
+// wraps point_step to ~4 GiB. It also refuses repeated keywords: a second FIELDS line makes PCL read its SIZE table
+// out of bounds. PCL still does the parsing. Returns where the header ends (just after the DATA line): PCL would
+// go on reading body bytes as header lines after DATA, so parsePCD hands it the header alone.
+std::size_t checkClaimedSize(const std::string& bytes, const std::string& name) {
+  std::istringstream header(bytes);
   header.imbue(std::locale::classic());
-  std::vector<double> sizes, counts;
-  double points = 0;
+  std::vector<double> sizes;
+  double points = 0, point_step = 0;
+  std::vector<std::string> seen;
   std::string line;
   while (std::getline(header, line)) {
+    if (line.empty()) continue;
     std::istringstream words(line);
     words.imbue(std::locale::classic());
     std::string key;
-    words >> key;
-    std::vector<double>* target = key == "SIZE" ? &sizes : key == "COUNT" ? &counts : nullptr;
-    if (target) {
-      target->clear();
-      double v;
-      while (words >> v) target->push_back(v);
-    } else if (key == "POINTS") {
-      words >> points;
-    } else if (key == "DATA") {
-      break;
+    if (!(words >> key)) break;
+    if (key[0] == '#' || startsWith(key, "VERSION")) continue;
+    const char* keyword = nullptr;
+    for (const char* k : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+      if (startsWith(key, k)) keyword = std::strcmp(k, "COLUMNS") == 0 ? "FIELDS" : k;
+    if (!keyword) break;  // where PCL stops reading the header
+    if (std::find(seen.begin(), seen.end(), keyword) != seen.end())
+      fail(name, std::string("header has more than one ") + keyword + " line (corrupt file)");
+    seen.emplace_back(keyword);
+    if (std::strcmp(keyword, "DATA") == 0) break;
+    std::vector<double> values;  // PCL reads integers; strtod reads at least as much, so the bound stays safe
+    for (std::string token; words >> token;) values.push_back(std::strtod(token.c_str(), nullptr));
+    const bool negative = std::any_of(values.begin(), values.end(), [](double v) { return !(v >= 0); });
+    if (std::strcmp(keyword, "FIELDS") == 0) {
+      point_step = std::max(point_step, 4.0 * static_cast<double>(values.size()));
+    } else if (std::strcmp(keyword, "SIZE") == 0 || std::strcmp(keyword, "COUNT") == 0) {
+      if (negative) fail(name, std::string("header has a negative or invalid ") + keyword);
+      if (keyword[0] == 'S') sizes = values;
+      double step = 0;
+      for (std::size_t i = 0; i < values.size(); ++i)
+        step += keyword[0] == 'S' ? values[i] : values[i] * (i < sizes.size() ? sizes[i] : 4.0);
+      point_step = std::max(point_step, step);
+    } else if (std::strcmp(keyword, "POINTS") == 0 && !values.empty()) {
+      points = values[0];
     }
   }
-  double point_step = 0;
-  for (std::size_t i = 0; i < sizes.size(); ++i) point_step += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
   const double claimed = points * point_step;
-  const double possible = 128.0 * static_cast<double>(bytes.size()) + 1024.0 * 1024.0;
-  if (!(points >= 0) || claimed > possible || claimed > static_cast<double>(kMaxPCDBytes))
-    fail(name, "header claims " + std::to_string(static_cast<long long>(points)) +
-                   " points, far more than the input holds (truncated or corrupt file)");
+  if (!(points >= 0) || claimed > decodableBytes(bytes) || claimed > static_cast<double>(kMaxPCDBytes)) {
+    // Only a count in range may become an integer: casting 1e300 (or NaN) to long long is undefined.
+    std::ostringstream count;
+    count.imbue(std::locale::classic());
+    if (points >= 0 && points < 1e15) count << static_cast<long long>(points); else count << points;
+    fail(name, "header claims " + count.str() + " points, far more than the input holds (truncated or corrupt file)");
+  }
+  if (point_step > double{1 << 24}) fail(name, "header describes points of more than 16 MiB each (corrupt file)");
+  const auto consumed = header.tellg();
+  return consumed < 0 ? bytes.size() : static_cast<std::size_t>(consumed);
 }
 
 const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& cloud, const std::string& field_name) {
@@ -83,6 +112,16 @@ void checkLayout(const pcl::PCLPointCloud2& cloud, const std::string& name) {
     if (static_cast<std::uint64_t>(f.offset) + static_cast<std::uint64_t>(size) * f.count > cloud.point_step)
       fail(name, "field '" + f.name + "' lies outside the point (SIZE/COUNT inconsistent)");
   }
+  // Fields must not share bytes: with "SIZE 0 4 4" and no TYPE line PCL keeps x and y as floats at offset 0, so
+  // y would silently read x's value.
+  std::vector<const pcl::PCLPointField*> by_offset;
+  for (const auto& f : cloud.fields) by_offset.push_back(&f);
+  std::sort(by_offset.begin(), by_offset.end(), [](auto* a, auto* b) { return a->offset < b->offset; });
+  for (std::size_t i = 1; i < by_offset.size(); ++i) {
+    const auto& prev = *by_offset[i - 1];
+    if (prev.offset + static_cast<std::uint64_t>(pcl::getFieldSize(prev.datatype)) * prev.count > by_offset[i]->offset)
+      fail(name, "fields '" + prev.name + "' and '" + by_offset[i]->name + "' overlap (SIZE/TYPE/COUNT inconsistent)");
+  }
   for (const char* axis : {"x", "y", "z"}) {
     const pcl::PCLPointField* f = findField(cloud, axis);
     if (!f) fail(name, std::string("has no '") + axis + "' field (x, y and z are required)");
@@ -94,6 +133,10 @@ void checkLayout(const pcl::PCLPointCloud2& cloud, const std::string& name) {
 void parseBody(const std::string& bytes, const std::string& name, pcl::PCLPointCloud2& cloud, int pcd_version,
                int data_type, unsigned int data_idx) {
   pcl::PCDReader reader;
+  // WIDTH x HEIGHT may disagree with POINTS when their product wraps in PCL's 32-bit check: bound it again.
+  if (static_cast<double>(cloud.width) * cloud.height * cloud.point_step > decodableBytes(bytes))
+    fail(name, "header's WIDTH x HEIGHT (" + std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
+                   ") is far more than the input holds (truncated or corrupt file)");
   const std::size_t expected = static_cast<std::size_t>(cloud.width) * cloud.height * cloud.point_step;
   if (cloud.data.size() != expected) cloud.data.resize(expected);
   if (data_type == 0) {
@@ -147,14 +190,14 @@ std::string toString(PCDEncoding encoding) {
 
 void parsePCD(const std::string& bytes, const std::string& name, pcl::PCLPointCloud2& cloud) {
   if (bytes.empty()) fail(name, "is empty");
-  checkClaimedSize(bytes, name);
+  const std::size_t header_end = checkClaimedSize(bytes, name);
   cloud = pcl::PCLPointCloud2();
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int pcd_version = 0, data_type = 0;
   unsigned int data_idx = 0;
   try {
-    std::istringstream is(bytes, std::ios::binary);
+    std::istringstream is(bytes.substr(0, header_end), std::ios::binary);
     pcl::PCDReader reader;
     if (reader.readHeader(is, cloud, origin, orientation, pcd_version, data_type, data_idx) < 0)
       fail(name, "not a valid PCD header");
@@ -165,6 +208,12 @@ void parsePCD(const std::string& bytes, const std::string& name, pcl::PCLPointCl
     fail(name, "header claims more data than memory holds");
   } catch (const std::length_error&) {
     fail(name, "header claims more data than memory holds");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // PCL's parser throws on some malformed lines instead of returning -1 (e.g. std::out_of_range for a "DATA" line
+    // without a value): that is a refusal of the input too, not an internal error.
+    fail(name, std::string("malformed PCD (") + e.what() + ")");
   }
   cloud.row_step = cloud.width * cloud.point_step;
 }
