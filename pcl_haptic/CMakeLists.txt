@@ -9,8 +9,13 @@ set(PCL_HAPTIC_FILTER_SOURCES
 )
 set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/superquadric.cpp
+  src/geometry/contour_sampler.cpp
 )
-set(PCL_HAPTIC_FITTING_SOURCES)
+set(PCL_HAPTIC_FITTING_SOURCES
+  src/fitting/plane_fit.cpp
+  src/fitting/plane_fit_clouds.cpp
+  src/fitting/contour_fit.cpp
+)
 set(PCL_HAPTIC_SAC_SOURCES)
 
 configure_file(include/pcl_haptic/version.h.in ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h @ONLY)

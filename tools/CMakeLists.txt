@@ -13,3 +13,5 @@ function(pcl_haptic_add_tool name)
 endfunction()
 
 pcl_haptic_add_tool(pcd_remove_outliers)
+pcl_haptic_add_tool(pcd_sample_contour)
+pcl_haptic_add_tool(pcd_fit_plane)

@@ -1,0 +1,82 @@
+/*
+ * 2D contour primitives fitted to in-plane coordinates (u, v) of a contact cloud (see PlaneFitResult::toPlane),
+ * robustly: PCL's sample consensus models on the (u, v, 0) points find the primitive among clutter, then a
+ * least-squares refinement on the inliers gives the measured lengths and angles.
+ *
+ *   circle   SampleConsensusModelCircle2D + RANSAC, refined by the model's Levenberg-Marquardt (geometric) fit.
+ *   polygon  K sides by sequential RANSAC lines (SampleConsensusModelLine, each refined by PCA and its inliers
+ *            removed), ordered by angle around their centre, neighbours intersected; then alternately each point
+ *            is assigned to its nearest side (within the threshold) and each side refitted by orthogonal regression
+ *            until the vertices settle. Convex polygons.
+ *   grid     R x C cells = R+1 and C+1 lines: sequential RANSAC lines, split into two direction families, then per
+ *            family a common direction (pooled within-line covariance) and offsets; the pitch is the least-squares
+ *            spacing of the sorted offsets. Points are reassigned to the nearest grid line segment and the families
+ *            refitted until stable. The threshold must be below half the pitch.
+ *
+ * Coordinates are normalised internally (centred, unit RMS radius), so results are scale- and frame-invariant; the
+ * threshold (inlier distance to the contour) is in the units of the points. Failures throw ContourFitError.
+ */
+#pragma once
+
+#include <pcl/types.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <stdexcept>
+#include <vector>
+
+namespace pcl_haptic {
+
+struct PlaneFitResult;
+
+/// A contour cannot be fitted; what() says why.
+class ContourFitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ContourFitOptions {
+  double threshold = 0.0;       ///< inlier distance to the contour (point units); must be > 0
+  int max_iterations = 5000;    ///< RANSAC iterations per primitive (PCL stops earlier at probability 0.99)
+  int refine_iterations = 20;   ///< assignment / refit rounds for polygons and grids
+};
+
+struct CircleContour {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+  double rms = 0.0;      ///< RMS of the inliers' radial residuals |p - c| - r
+  pcl::Indices inliers;  ///< columns of the input within the threshold of the circle
+};
+
+struct PolygonContour {
+  std::vector<Eigen::Vector2d> vertices;     ///< counter-clockwise in (u, v)
+  std::vector<double> side_lengths;          ///< side i joins vertex i and vertex i+1
+  std::vector<double> interior_angles_deg;   ///< at vertex i, degrees
+  double rms = 0.0;                          ///< RMS distance of the inliers to their side
+  pcl::Indices inliers;
+};
+
+struct GridContour {
+  int rows = 0, cols = 0;
+  /// Family 0: the R+1 lines between rows; family 1: the C+1 lines between columns. For R == C, family 0 is the one
+  /// whose lines are closer to the u axis.
+  std::array<Eigen::Vector2d, 2> directions;  ///< unit direction of each family's lines
+  std::array<double, 2> pitch{{0.0, 0.0}};    ///< least-squares spacing of each family's lines
+  std::array<std::vector<double>, 2> offsets; ///< each line's offset along its family normal, ascending
+  std::array<std::vector<double>, 2> spacings;///< consecutive differences of `offsets`
+  double angle_deg = 0.0;                     ///< angle between the two families, in (0, 90]
+  std::array<Eigen::Vector2d, 4> corners;     ///< intersections of the outer lines
+  double rms = 0.0;                           ///< RMS distance of the inliers to their grid line
+  pcl::Indices inliers;
+};
+
+CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options);
+PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const ContourFitOptions& options);
+GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const ContourFitOptions& options);
+
+/// The threshold used when none is given: 3 sigma of the plane fit (contact noise is about isotropic), at least
+/// 1 % of the in-plane extent sqrt(lambda1 + lambda2) so that noise-free clouds work too.
+double defaultContourThreshold(const PlaneFitResult& plane);
+
+}  // namespace pcl_haptic

@@ -1,0 +1,592 @@
+#include "pcl_haptic/fitting/contour_fit.h"
+
+#include "pcl_haptic/fitting/plane_fit.h"
+
+#include <pcl/console/print.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_circle.h>
+#include <pcl/sample_consensus/sac_model_line.h>
+#include <pcl/search/kdtree.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+namespace pcl_haptic {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+constexpr double kRadToDeg = 180.0 / M_PI;
+// Vertices moving less than this (normalised units) end the assignment / refit rounds.
+constexpr double kConverged = 1e-12;
+
+// The points centred and scaled to unit RMS radius, also as a (u, v, 0) cloud for PCL's SAC models, which work in
+// float: normalising keeps their precision independent of the cloud's units and position.
+struct Normalised {
+  Eigen::Matrix2Xd points;
+  Cloud::Ptr cloud;
+  Eigen::Vector2d offset;
+  double scale = 1.0;
+  double threshold = 0.0;
+
+  Eigen::Vector2d restore(const Eigen::Vector2d& p) const { return p * scale + offset; }
+};
+
+Normalised normalise(const Eigen::Matrix2Xd& points, const ContourFitOptions& options, Eigen::Index min_points,
+                     const std::string& what) {
+  if (points.cols() < min_points)
+    throw ContourFitError(what + " needs at least " + std::to_string(min_points) + " points, got " +
+                          std::to_string(points.cols()));
+  if (!points.allFinite()) throw ContourFitError(what + ": the in-plane coordinates are not all finite");
+  if (!(options.threshold > 0) || !std::isfinite(options.threshold))
+    throw ContourFitError(what + ": the inlier threshold must be a positive distance");
+  Normalised n;
+  n.offset = points.rowwise().mean();
+  const Eigen::Matrix2Xd centred = points.colwise() - n.offset;
+  n.scale = std::sqrt(centred.squaredNorm() / static_cast<double>(points.cols()));
+  if (!(n.scale > 0)) throw ContourFitError(what + ": all points coincide");
+  n.points = centred / n.scale;
+  n.threshold = options.threshold / n.scale;
+  n.cloud = pcl::make_shared<Cloud>();
+  n.cloud->reserve(points.cols());
+  for (Eigen::Index i = 0; i < points.cols(); ++i)
+    n.cloud->push_back(pcl::PointXYZ(static_cast<float>(n.points(0, i)), static_cast<float>(n.points(1, i)), 0.f));
+  return n;
+}
+
+struct Line2 {
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();
+  Eigen::Vector2d normal() const { return {-direction.y(), direction.x()}; }
+};
+
+Eigen::Vector2d mean(const Eigen::Matrix2Xd& points, const pcl::Indices& indices) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (const auto i : indices) sum += points.col(i);
+  return sum / static_cast<double>(indices.size());
+}
+
+// Orthogonal regression: the line through the mean along the principal direction. Needs >= 2 distinct points.
+Line2 fitLine(const Eigen::Matrix2Xd& points, const pcl::Indices& indices) {
+  Line2 line;
+  line.point = mean(points, indices);
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (const auto i : indices) {
+    const Eigen::Vector2d q = points.col(i) - line.point;
+    covariance += q * q.transpose();
+  }
+  line.direction = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvectors().col(1).normalized();
+  return line;
+}
+
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+Eigen::Vector2d intersect(const Line2& a, const Line2& b, const std::string& what) {
+  const double det = cross(a.direction, b.direction);
+  if (std::abs(det) < 1e-6) throw ContourFitError(what + ": two neighbouring lines are parallel");
+  const double t = cross(b.point - a.point, b.direction) / det;
+  return a.point + t * a.direction;
+}
+
+// A traced line is a contiguous run of contacts. PCL's line model scores every point in a band around the line,
+// so with a band comparable to a grid's pitch a diagonal that collects the crossings of all grid lines outscores a
+// true line. This model scores only the longest run of band points whose gaps along the line are at most
+// `max_gap`, and counts in it only the points that earlier lines have not explained; explained points still bridge
+// the run, so a grid line cut by the bands of the lines crossing it stays one run.
+class ContiguousLineModel : public pcl::SampleConsensusModelLine<pcl::PointXYZ> {
+ public:
+  using Base = pcl::SampleConsensusModelLine<pcl::PointXYZ>;
+  /// Samples are drawn from `candidates` (the unexplained points); runs are measured over the whole cloud.
+  ContiguousLineModel(const PointCloudConstPtr& cloud, const pcl::Indices& candidates,
+                      const std::vector<bool>& explained, double max_gap)
+      : Base(cloud, candidates), explained_(explained), max_gap_(max_gap) {
+    model_name_ = "ContiguousLineModel";
+  }
+
+  /// The unexplained points of the longest run.
+  void selectWithinDistance(const Eigen::VectorXf& coefficients, const double threshold,
+                            pcl::Indices& inliers) override {
+    inliers = longestRun(coefficients, threshold);
+  }
+  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients, const double threshold) const override {
+    return longestRun(coefficients, threshold).size();
+  }
+  /// Only lines within `max_angle` (radians) of `axis` are valid, like PCL's SampleConsensusModelParallelLine.
+  void setAxis(const Eigen::Vector2d& axis, double max_angle) {
+    axis_ = axis.normalized();
+    min_cos_ = std::cos(max_angle);
+  }
+
+ private:
+  // Thread-safe (RANSAC may call it concurrently): no member is written.
+  pcl::Indices longestRun(const Eigen::VectorXf& c, double threshold) const {
+    if (!isModelValid(c)) return {};
+    const Eigen::Vector2d origin(c[0], c[1]);
+    const Eigen::Vector2d direction = Eigen::Vector2d(c[3], c[4]).normalized();
+    if (std::abs(direction.dot(axis_)) < min_cos_) return {};
+    std::vector<std::pair<double, pcl::index_t>> band;
+    for (std::size_t i = 0; i < input_->size(); ++i) {
+      const Eigen::Vector2d q = Eigen::Vector2d((*input_)[i].x, (*input_)[i].y) - origin;
+      if (std::abs(cross(direction, q)) <= threshold) band.emplace_back(direction.dot(q), static_cast<pcl::index_t>(i));
+    }
+    std::sort(band.begin(), band.end());
+    std::size_t best_begin = 0, best_end = 0, best_count = 0, begin = 0, count = 0;
+    for (std::size_t k = 0; k <= band.size(); ++k) {
+      if (k == band.size() || (k > begin && band[k].first - band[k - 1].first > max_gap_)) {
+        if (count > best_count) {
+          best_begin = begin;
+          best_end = k;
+          best_count = count;
+        }
+        begin = k;
+        count = 0;
+      }
+      if (k < band.size() && !explained_[band[k].second]) ++count;
+    }
+    pcl::Indices run;
+    for (std::size_t k = best_begin; k < best_end; ++k)
+      if (!explained_[band[k].second]) run.push_back(band[k].second);
+    std::sort(run.begin(), run.end());
+    return run;
+  }
+
+  const std::vector<bool>& explained_;
+  double max_gap_;
+  Eigen::Vector2d axis_ = Eigen::Vector2d::UnitX();
+  double min_cos_ = 0.0;  // any direction
+};
+
+// Mean nearest-neighbour distance (PCL k-d tree): the scale of the gaps between consecutive contacts.
+double meanNeighbourDistance(const Normalised& n) {
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(n.cloud);
+  pcl::Indices neighbours(2);
+  std::vector<float> squared(2);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n.cloud->size(); ++i) {
+    if (tree.nearestKSearch((*n.cloud)[i], 2, neighbours, squared) == 2) sum += std::sqrt(squared[1]);
+  }
+  return sum / static_cast<double>(n.cloud->size());
+}
+
+// Lines found one after the other; each line explains the points in its band, which later searches no longer
+// count (they still bridge runs, see ContiguousLineModel).
+class LineSearch {
+ public:
+  LineSearch(const Normalised& n, int max_iterations)
+      : n_(n), explained_(n.points.cols(), false), remaining_(n.points.cols()), max_iterations_(max_iterations) {
+    std::iota(remaining_.begin(), remaining_.end(), 0);
+    max_gap_ = std::max(n.threshold, 6.0 * meanNeighbourDistance(n));
+  }
+
+  /// The next line (within max_angle of axis, if given): RANSAC with the contiguous-run model, then orthogonal
+  /// regression on every unexplained point in its band (the run may be one piece of a line that earlier lines
+  /// cut into pieces). Returns its band (empty when no line with at least 3 points is found).
+  pcl::Indices next(Line2& line, const Eigen::Vector2d* axis = nullptr, double max_angle = M_PI) {
+    if (remaining_.size() < 3) return {};
+    auto model = pcl::make_shared<ContiguousLineModel>(n_.cloud, remaining_, explained_, max_gap_);
+    if (axis) model->setAxis(*axis, max_angle);
+    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, n_.threshold);
+    ransac.setMaxIterations(max_iterations_);
+    // Not finding a line is an expected outcome here (a grid hypothesis that does not fit): keep PCL quiet.
+    const auto verbosity = pcl::console::getVerbosityLevel();
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    const bool found = ransac.computeModel();
+    pcl::console::setVerbosityLevel(verbosity);
+    if (!found) return {};
+    pcl::Indices run;
+    ransac.getInliers(run);
+    if (run.size() < 3) return {};
+    line = fitLine(n_.points, run);
+    pcl::Indices members = band(line);
+    for (int round = 0; round < 3 && members.size() >= 3; ++round) {
+      line = fitLine(n_.points, members);
+      pcl::Indices next = band(line);
+      if (next == members) break;
+      members.swap(next);
+    }
+    if (members.size() < 3) return {};
+    for (const auto i : members) explained_[i] = true;
+    remaining_.erase(std::remove_if(remaining_.begin(), remaining_.end(), [&](pcl::index_t i) { return explained_[i]; }),
+                     remaining_.end());
+    return members;
+  }
+
+ private:
+  pcl::Indices band(const Line2& line) const {
+    pcl::Indices out;
+    for (const auto i : remaining_)
+      if (std::abs(cross(line.direction, n_.points.col(i) - line.point)) <= n_.threshold) out.push_back(i);
+    return out;
+  }
+
+  const Normalised& n_;
+  std::vector<bool> explained_;
+  pcl::Indices remaining_;
+  double max_gap_ = 0.0;
+  int max_iterations_;
+};
+
+// ---- polygon ----
+
+std::vector<Eigen::Vector2d> polygonVertices(const std::vector<Line2>& sides) {
+  const std::size_t k = sides.size();
+  std::vector<Eigen::Vector2d> vertices(k);
+  // Vertex i starts side i: the intersection of sides i-1 and i.
+  for (std::size_t i = 0; i < k; ++i) vertices[i] = intersect(sides[(i + k - 1) % k], sides[i], "polygon");
+  return vertices;
+}
+
+// Each point to its nearest side within the threshold (-1: none). Returns the squared residual sum.
+double assignToSides(const Normalised& n, const std::vector<Eigen::Vector2d>& vertices, std::vector<int>& side_of) {
+  const std::size_t k = vertices.size();
+  double sum = 0.0;
+  side_of.assign(n.points.cols(), -1);
+  for (Eigen::Index p = 0; p < n.points.cols(); ++p) {
+    double best = n.threshold;
+    for (std::size_t s = 0; s < k; ++s) {
+      const double dist = segmentDistance(n.points.col(p), vertices[s], vertices[(s + 1) % k]);
+      if (dist <= best) {
+        best = dist;
+        side_of[p] = static_cast<int>(s);
+      }
+    }
+    if (side_of[p] >= 0) sum += best * best;
+  }
+  return sum;
+}
+
+}  // namespace
+
+CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options) {
+  const Normalised n = normalise(points, options, 3, "circle");
+  auto model = pcl::make_shared<pcl::SampleConsensusModelCircle2D<pcl::PointXYZ>>(n.cloud);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, n.threshold);
+  ransac.setMaxIterations(options.max_iterations);
+  if (!ransac.computeModel()) throw ContourFitError("circle: RANSAC found no circle (collinear points?)");
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  Eigen::VectorXf coefficients;
+  ransac.getModelCoefficients(coefficients);
+  // RANSAC's circle passes through 3 samples; the model's LM fit uses all inliers. Repeat until the set settles.
+  for (int round = 0; round < options.refine_iterations && inliers.size() >= 3; ++round) {
+    Eigen::VectorXf refined;
+    model->optimizeModelCoefficients(inliers, coefficients, refined);
+    coefficients = refined;
+    pcl::Indices reselected;
+    model->selectWithinDistance(coefficients, n.threshold, reselected);
+    if (reselected == inliers) break;
+    inliers.swap(reselected);
+  }
+  if (inliers.size() < 3) throw ContourFitError("circle: fewer than 3 points within the threshold of the circle");
+  CircleContour out;
+  const Eigen::Vector2d center(coefficients[0], coefficients[1]);
+  double sum = 0.0;
+  for (const auto i : inliers) {
+    const double r = (n.points.col(i) - center).norm() - coefficients[2];
+    sum += r * r;
+  }
+  out.center = n.restore(center);
+  out.radius = coefficients[2] * n.scale;
+  out.rms = std::sqrt(sum / static_cast<double>(inliers.size())) * n.scale;
+  out.inliers = std::move(inliers);
+  return out;
+}
+
+PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const ContourFitOptions& options) {
+  if (sides < 3) throw ContourFitError("polygon: needs at least 3 sides, got " + std::to_string(sides));
+  const Normalised n = normalise(points, options, 3 * sides, "polygon");
+  std::vector<Line2> lines;
+  std::vector<pcl::Indices> members;
+  LineSearch search(n, options.max_iterations);
+  for (int k = 0; k < sides; ++k) {
+    Line2 line;
+    members.push_back(search.next(line));
+    if (members.back().empty())
+      throw ContourFitError("polygon: found only " + std::to_string(k) + " of the " + std::to_string(sides) +
+                            " sides (is the threshold too small or the shape different?)");
+    lines.push_back(line);
+  }
+
+  // Order the sides by the angle of their inliers' centre around the polygon's centre (convex polygons).
+  std::vector<Eigen::Vector2d> centres;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& m : members) {
+    centres.push_back(mean(n.points, m));
+    centre += centres.back() / static_cast<double>(sides);
+  }
+  std::vector<int> order(sides);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Eigen::Vector2d da = centres[a] - centre, db = centres[b] - centre;
+    return std::atan2(da.y(), da.x()) < std::atan2(db.y(), db.x());
+  });
+  std::vector<Line2> ordered;
+  for (const int i : order) ordered.push_back(lines[i]);
+
+  std::vector<Eigen::Vector2d> vertices = polygonVertices(ordered);
+  std::vector<int> side_of;
+  double residual = 0.0;
+  for (int round = 0; round < options.refine_iterations; ++round) {
+    residual = assignToSides(n, vertices, side_of);
+    for (int s = 0; s < sides; ++s) {
+      pcl::Indices on_side;
+      for (Eigen::Index p = 0; p < n.points.cols(); ++p)
+        if (side_of[p] == s) on_side.push_back(static_cast<pcl::index_t>(p));
+      if (on_side.size() >= 2) ordered[s] = fitLine(n.points, on_side);
+    }
+    const std::vector<Eigen::Vector2d> next = polygonVertices(ordered);
+    double moved = 0.0;
+    for (int s = 0; s < sides; ++s) moved = std::max(moved, (next[s] - vertices[s]).norm());
+    vertices = next;
+    if (moved < kConverged) break;
+  }
+  residual = assignToSides(n, vertices, side_of);
+
+  PolygonContour out;
+  double area2 = 0.0;
+  for (int s = 0; s < sides; ++s) area2 += cross(vertices[s], vertices[(s + 1) % sides]);
+  if (area2 < 0) std::reverse(vertices.begin(), vertices.end());
+  for (int s = 0; s < sides; ++s) {
+    const Eigen::Vector2d& prev = vertices[(s + sides - 1) % sides];
+    const Eigen::Vector2d& here = vertices[s];
+    const Eigen::Vector2d& next = vertices[(s + 1) % sides];
+    out.vertices.push_back(n.restore(here));
+    out.side_lengths.push_back((next - here).norm() * n.scale);
+    const Eigen::Vector2d a = prev - here, b = next - here;
+    out.interior_angles_deg.push_back(std::atan2(std::abs(cross(a, b)), a.dot(b)) * kRadToDeg);
+  }
+  for (Eigen::Index p = 0; p < n.points.cols(); ++p)
+    if (side_of[p] >= 0) out.inliers.push_back(static_cast<pcl::index_t>(p));
+  if (out.inliers.empty()) throw ContourFitError("polygon: no point lies within the threshold of the polygon");
+  out.rms = std::sqrt(residual / static_cast<double>(out.inliers.size())) * n.scale;
+  return out;
+}
+
+namespace {
+
+// ---- grid ----
+
+struct Family {
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();
+  std::vector<double> offsets;  // along the family normal, ascending
+  Eigen::Vector2d normal() const { return {-direction.y(), direction.x()}; }
+  Line2 line(std::size_t j) const { return {offsets[j] * normal(), direction}; }
+};
+
+// A family of parallel lines from the points of each line: common direction from the pooled within-line
+// covariance, then each line's mean offset.
+void fitFamily(const Eigen::Matrix2Xd& points, const std::vector<pcl::Indices>& per_line, Family& family) {
+  Eigen::Matrix2d pooled = Eigen::Matrix2d::Zero();
+  std::vector<Eigen::Vector2d> means(per_line.size(), Eigen::Vector2d::Zero());
+  for (std::size_t j = 0; j < per_line.size(); ++j) {
+    if (per_line[j].size() < 2) continue;
+    means[j] = mean(points, per_line[j]);
+    for (const auto i : per_line[j]) {
+      const Eigen::Vector2d q = points.col(i) - means[j];
+      pooled += q * q.transpose();
+    }
+  }
+  Eigen::Vector2d direction = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(pooled).eigenvectors().col(1);
+  if (direction.dot(family.direction) < 0) direction = -direction;  // keep the sign, so offsets stay ordered
+  family.direction = direction.normalized();
+  const Eigen::Vector2d normal = family.normal();
+  for (std::size_t j = 0; j < per_line.size(); ++j)
+    if (per_line[j].size() >= 2) family.offsets[j] = normal.dot(means[j]);
+}
+
+struct GridAssignment {
+  std::array<std::vector<pcl::Indices>, 2> per_line;
+  double residual = 0.0;
+  pcl::Indices inliers;
+};
+
+// Each point to the nearest grid line segment (lines clipped to the outer lines of the other family).
+GridAssignment assignToGrid(const Normalised& n, const std::array<Family, 2>& families) {
+  GridAssignment a;
+  std::array<std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>, 2> segments;
+  for (int f = 0; f < 2; ++f) {
+    const Family& other = families[1 - f];
+    a.per_line[f].resize(families[f].offsets.size());
+    for (std::size_t j = 0; j < families[f].offsets.size(); ++j) {
+      const Line2 line = families[f].line(j);
+      segments[f].emplace_back(intersect(line, other.line(0), "grid"),
+                               intersect(line, other.line(other.offsets.size() - 1), "grid"));
+    }
+  }
+  for (Eigen::Index p = 0; p < n.points.cols(); ++p) {
+    double best = n.threshold;
+    int best_f = -1;
+    std::size_t best_j = 0;
+    for (int f = 0; f < 2; ++f)
+      for (std::size_t j = 0; j < segments[f].size(); ++j) {
+        const double dist = segmentDistance(n.points.col(p), segments[f][j].first, segments[f][j].second);
+        if (dist <= best) {
+          best = dist;
+          best_f = f;
+          best_j = j;
+        }
+      }
+    if (best_f < 0) continue;
+    a.per_line[best_f][best_j].push_back(static_cast<pcl::index_t>(p));
+    a.inliers.push_back(static_cast<pcl::index_t>(p));
+    a.residual += best * best;
+  }
+  return a;
+}
+
+void sortOffsets(Family& family, std::vector<pcl::Indices>& per_line) {
+  std::vector<std::size_t> order(family.offsets.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return family.offsets[a] < family.offsets[b]; });
+  std::vector<double> offsets;
+  std::vector<pcl::Indices> lines;
+  for (const auto j : order) {
+    offsets.push_back(family.offsets[j]);
+    lines.push_back(std::move(per_line[j]));
+  }
+  family.offsets = std::move(offsets);
+  per_line = std::move(lines);
+}
+
+// Least-squares spacing of equally spaced lines: slope of offset against line number.
+double leastSquaresPitch(const std::vector<double>& offsets) {
+  const double m = static_cast<double>(offsets.size());
+  const double mean_j = (m - 1) / 2, mean_o = std::accumulate(offsets.begin(), offsets.end(), 0.0) / m;
+  double num = 0.0, den = 0.0;
+  for (std::size_t j = 0; j < offsets.size(); ++j) {
+    num += (j - mean_j) * (offsets[j] - mean_o);
+    den += (j - mean_j) * (j - mean_j);
+  }
+  return num / den;
+}
+
+// Lines of one family may deviate this much from the first line (radians) ...
+constexpr double kSameFamilyAngle = 10.0 * M_PI / 180.0;
+// ... and lines of the other family this much from its perpendicular: grids skewed by less than 20 degrees.
+constexpr double kCrossFamilyAngle = 20.0 * M_PI / 180.0;
+
+// counts[0] lines parallel to the best line, then counts[1] lines about perpendicular to it.
+bool findGridLines(const Normalised& n, const std::array<int, 2>& counts, int max_iterations,
+                   std::array<Family, 2>& families, std::array<std::vector<pcl::Indices>, 2>& per_line) {
+  LineSearch search(n, max_iterations);
+  Line2 line;
+  pcl::Indices members = search.next(line);
+  if (members.empty()) return false;
+  const Eigen::Vector2d first = line.direction, across(-first.y(), first.x());
+  families[0].direction = first;
+  per_line[0].push_back(std::move(members));
+  for (int f = 0; f < 2; ++f) {
+    while (static_cast<int>(per_line[f].size()) < counts[f]) {
+      members = f == 0 ? search.next(line, &first, kSameFamilyAngle) : search.next(line, &across, kCrossFamilyAngle);
+      if (members.empty()) return false;
+      if (per_line[f].empty()) families[f].direction = line.direction;
+      per_line[f].push_back(std::move(members));
+    }
+    families[f].offsets.assign(per_line[f].size(), 0.0);
+  }
+  return true;
+}
+
+// Alternately assigns every point to its nearest grid line segment and refits both families, until stable.
+GridAssignment refineGrid(const Normalised& n, int rounds, std::array<Family, 2>& families,
+                          std::array<std::vector<pcl::Indices>, 2>& per_line) {
+  for (int f = 0; f < 2; ++f) {
+    fitFamily(n.points, per_line[f], families[f]);
+    sortOffsets(families[f], per_line[f]);
+  }
+  for (int round = 0; round < rounds; ++round) {
+    GridAssignment assignment = assignToGrid(n, families);
+    double moved = 0.0;
+    for (int f = 0; f < 2; ++f) {
+      const Family before = families[f];
+      fitFamily(n.points, assignment.per_line[f], families[f]);
+      sortOffsets(families[f], assignment.per_line[f]);
+      moved = std::max(moved, (families[f].direction - before.direction).norm());
+      for (std::size_t j = 0; j < before.offsets.size(); ++j)
+        moved = std::max(moved, std::abs(families[f].offsets[j] - before.offsets[j]));
+    }
+    if (moved < kConverged) break;
+  }
+  return assignToGrid(n, families);
+}
+
+}  // namespace
+
+GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const ContourFitOptions& options) {
+  if (rows < 1 || cols < 1) throw ContourFitError("grid: needs at least 1 x 1 cells");
+  const Normalised n = normalise(points, options, 3 * (rows + cols + 2), "grid");
+
+  // The best line of a grid is a grid line (ContiguousLineModel breaks diagonals into pieces), but which family it
+  // belongs to is unknown when rows != cols: try both and keep the grid that explains more points.
+  std::vector<std::array<int, 2>> hypotheses{{rows + 1, cols + 1}};
+  if (rows != cols) hypotheses.push_back({cols + 1, rows + 1});
+  bool found = false;
+  std::array<Family, 2> best;
+  GridAssignment best_assignment;
+  for (const auto& counts : hypotheses) {
+    std::array<Family, 2> families;
+    std::array<std::vector<pcl::Indices>, 2> per_line;
+    if (!findGridLines(n, counts, options.max_iterations, families, per_line)) continue;
+    // Family 0 holds the R+1 row lines; for a square grid, the family closer to the u axis.
+    const bool swap_families = rows != cols ? counts[0] != rows + 1
+                                            : std::abs(families[1].direction.x()) > std::abs(families[0].direction.x());
+    if (swap_families) {
+      std::swap(families[0], families[1]);
+      std::swap(per_line[0], per_line[1]);
+    }
+    const GridAssignment assignment = refineGrid(n, options.refine_iterations, families, per_line);
+    if (!found || assignment.inliers.size() > best_assignment.inliers.size() ||
+        (assignment.inliers.size() == best_assignment.inliers.size() && assignment.residual < best_assignment.residual)) {
+      found = true;
+      best = families;
+      best_assignment = assignment;
+    }
+  }
+  if (!found)
+    throw ContourFitError("grid: could not find " + std::to_string(rows + 1) + " and " + std::to_string(cols + 1) +
+                          " parallel lines (is the threshold too small, or above half the pitch?)");
+  if (best_assignment.inliers.empty()) throw ContourFitError("grid: no point lies within the threshold of the grid");
+
+  GridContour out;
+  out.rows = rows;
+  out.cols = cols;
+  for (int f = 0; f < 2; ++f) {
+    // Offsets are relative to the normalised origin: restore them about the input's origin.
+    const Eigen::Vector2d normal = best[f].normal();
+    out.directions[f] = best[f].direction;
+    for (const double o : best[f].offsets) out.offsets[f].push_back(o * n.scale + normal.dot(n.offset));
+    for (std::size_t j = 1; j < out.offsets[f].size(); ++j)
+      out.spacings[f].push_back(out.offsets[f][j] - out.offsets[f][j - 1]);
+    out.pitch[f] = leastSquaresPitch(best[f].offsets) * n.scale;
+  }
+  out.angle_deg = std::acos(std::min(1.0, std::abs(best[0].direction.dot(best[1].direction)))) * kRadToDeg;
+  const std::size_t last0 = best[0].offsets.size() - 1, last1 = best[1].offsets.size() - 1;
+  out.corners = {n.restore(intersect(best[0].line(0), best[1].line(0), "grid")),
+                 n.restore(intersect(best[0].line(0), best[1].line(last1), "grid")),
+                 n.restore(intersect(best[0].line(last0), best[1].line(last1), "grid")),
+                 n.restore(intersect(best[0].line(last0), best[1].line(0), "grid"))};
+  out.rms = std::sqrt(best_assignment.residual / static_cast<double>(best_assignment.inliers.size())) * n.scale;
+  out.inliers = std::move(best_assignment.inliers);
+  return out;
+}
+
+double defaultContourThreshold(const PlaneFitResult& plane) {
+  const double extent = std::sqrt(plane.eigenvalues[1] + plane.eigenvalues[2]);
+  return std::max(3.0 * plane.sigma, 0.01 * extent);
+}
+
+}  // namespace pcl_haptic

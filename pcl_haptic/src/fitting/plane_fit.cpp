@@ -1,0 +1,78 @@
+#include "pcl_haptic/fitting/plane_fit.h"
+#include "pcl_haptic/fitting/impl/plane_fit.hpp"
+
+#include <pcl/impl/instantiate.hpp>
+#include <pcl/point_types.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace pcl_haptic {
+namespace {
+
+// Below this ratio of the middle to the largest principal spread the points form a line (or a point).
+constexpr double kCollinearRatio = 1e-5;
+// The viewpoint is "in the plane" when closer than this fraction of the cloud's extent.
+constexpr double kViewpointInPlane = 1e-9;
+
+// Deterministic sign for a direction that has no physical orientation: largest component positive.
+Eigen::Vector3d canonicalSign(const Eigen::Vector3d& axis) {
+  Eigen::Index largest = 0;
+  axis.cwiseAbs().maxCoeff(&largest);
+  return axis[largest] < 0 ? Eigen::Vector3d(-axis) : axis;
+}
+
+}  // namespace
+
+pcl::ModelCoefficients PlaneFitResult::modelCoefficients() const {
+  pcl::ModelCoefficients out;
+  const Eigen::Vector4d c = coefficients();
+  out.values.assign({static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+                     static_cast<float>(c[3])});
+  return out;
+}
+
+void fitPcaPlane(const Eigen::Matrix3Xd& points, const Eigen::Vector3d& viewpoint, PlaneFitResult& result) {
+  const Eigen::Index n = points.cols();
+  if (n < 3) throw PlaneFitError("a plane needs at least 3 points, got " + std::to_string(n));
+  if (!points.allFinite()) throw PlaneFitError("the points are not all finite");
+  // Two passes in double, centred on the centroid: exact enough for clouds far from the origin.
+  const Eigen::Vector3d centroid = points.rowwise().mean();
+  const Eigen::Matrix3Xd centred = points.colwise() - centroid;
+  const Eigen::Matrix3d covariance = centred * centred.transpose() / static_cast<double>(n);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  const Eigen::Vector3d eigenvalues = solver.eigenvalues().cwiseMax(0.0);
+  if (!(eigenvalues[2] > 0)) throw PlaneFitError("all " + std::to_string(n) + " points coincide");
+  if (std::sqrt(eigenvalues[1] / eigenvalues[2]) < kCollinearRatio)
+    throw PlaneFitError("the " + std::to_string(n) + " points are collinear: they do not define a plane");
+
+  Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
+  const double extent = std::sqrt(eigenvalues[2]);
+  const double towards_viewpoint = normal.dot(viewpoint - centroid);
+  if (std::abs(towards_viewpoint) <= kViewpointInPlane * extent)
+    normal = canonicalSign(normal);
+  else if (towards_viewpoint < 0)
+    normal = -normal;
+  const Eigen::Vector3d u = canonicalSign(solver.eigenvectors().col(2).normalized());
+
+  result.centroid = centroid;
+  result.normal = normal;
+  result.d = -normal.dot(centroid);
+  result.eigenvalues = eigenvalues;
+  result.u_axis = u;
+  result.v_axis = normal.cross(u).normalized();
+  // sigma from the distances rather than sqrt(eigenvalue): exact down to 0 for points in a plane.
+  const Eigen::RowVectorXd distances = normal.transpose() * centred;
+  result.sigma = std::sqrt(distances.squaredNorm() / static_cast<double>(n));
+  result.min_distance = std::min(0.0, distances.minCoeff());
+  result.max_distance = std::max(0.0, distances.maxCoeff());
+  result.flatness = eigenvalues[1] > 0 ? 1.0 - eigenvalues[0] / eigenvalues[1] : 0.0;
+}
+
+}  // namespace pcl_haptic
+
+PCL_INSTANTIATE(PlaneFit, (pcl::PointXYZ)(pcl::PointXYZI)(pcl::PointXYZL)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)
+                              (pcl::PointNormal)(pcl::PointXYZINormal))
