@@ -15,6 +15,9 @@ endfunction()
 pcl_haptic_add_test(test_pcd_stream test_pcd_stream.cpp)
 pcl_haptic_add_test(test_outlier_removal test_outlier_removal.cpp)
 pcl_haptic_add_test(test_superquadric_function test_superquadric_function.cpp)
+pcl_haptic_add_test(test_plane_fit test_plane_fit.cpp)
+pcl_haptic_add_test(test_contour_fit test_contour_fit.cpp)
+pcl_haptic_add_test(test_contour_sampler test_contour_sampler.cpp)
 
 # End-to-end tests: the real tools on generated data, driven by shell scripts.
 function(pcl_haptic_add_e2e name)
@@ -23,6 +26,7 @@ function(pcl_haptic_add_e2e name)
 endfunction()
 
 pcl_haptic_add_e2e(remove_outliers)
+pcl_haptic_add_e2e(fit_plane)
 
 if(PCL_HAPTIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -1,1 +1,4 @@
 # Benchmark programs: each prints a table that reproduces the numbers in the README.
+add_executable(bench_plane_contours bench_plane_contours.cpp)
+target_link_libraries(bench_plane_contours PRIVATE pcl_haptic)
+target_compile_options(bench_plane_contours PRIVATE ${PCL_HAPTIC_WARNINGS})

@@ -186,10 +186,12 @@ double meanNeighbourDistance(const Normalised& n) {
 // count (they still bridge runs, see ContiguousLineModel).
 class LineSearch {
  public:
-  LineSearch(const Normalised& n, int max_iterations)
-      : n_(n), explained_(n.points.cols(), false), remaining_(n.points.cols()), max_iterations_(max_iterations) {
+  /// `band`: half-width of the search band (normalised units).
+  LineSearch(const Normalised& n, int max_iterations, double band)
+      : n_(n), explained_(n.points.cols(), false), remaining_(n.points.cols()), band_(band),
+        max_iterations_(max_iterations) {
     std::iota(remaining_.begin(), remaining_.end(), 0);
-    max_gap_ = std::max(n.threshold, 6.0 * meanNeighbourDistance(n));
+    max_gap_ = std::max(band, 6.0 * meanNeighbourDistance(n));
   }
 
   /// The next line (within max_angle of axis, if given): RANSAC with the contiguous-run model, then orthogonal
@@ -199,7 +201,7 @@ class LineSearch {
     if (remaining_.size() < 3) return {};
     auto model = pcl::make_shared<ContiguousLineModel>(n_.cloud, remaining_, explained_, max_gap_);
     if (axis) model->setAxis(*axis, max_angle);
-    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, n_.threshold);
+    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, band_);
     ransac.setMaxIterations(max_iterations_);
     // Not finding a line is an expected outcome here (a grid hypothesis that does not fit): keep PCL quiet.
     const auto verbosity = pcl::console::getVerbosityLevel();
@@ -229,13 +231,14 @@ class LineSearch {
   pcl::Indices band(const Line2& line) const {
     pcl::Indices out;
     for (const auto i : remaining_)
-      if (std::abs(cross(line.direction, n_.points.col(i) - line.point)) <= n_.threshold) out.push_back(i);
+      if (std::abs(cross(line.direction, n_.points.col(i) - line.point)) <= band_) out.push_back(i);
     return out;
   }
 
   const Normalised& n_;
   std::vector<bool> explained_;
   pcl::Indices remaining_;
+  double band_;
   double max_gap_ = 0.0;
   int max_iterations_;
 };
@@ -250,10 +253,16 @@ std::vector<Eigen::Vector2d> polygonVertices(const std::vector<Line2>& sides) {
   return vertices;
 }
 
-// Each point to its nearest side within the threshold (-1: none). Returns the squared residual sum.
-double assignToSides(const Normalised& n, const std::vector<Eigen::Vector2d>& vertices, std::vector<int>& side_of) {
+struct SideAssignment {
+  std::vector<int> side_of;  // nearest side within the threshold, -1: none
+  double residual = 0.0;     // sum of the squared distances of the assigned points
+  double cost = 0.0;         // truncated quadratic (MSAC): residual + threshold^2 per unassigned point
+};
+
+SideAssignment assignToSides(const Normalised& n, const std::vector<Eigen::Vector2d>& vertices) {
   const std::size_t k = vertices.size();
-  double sum = 0.0;
+  SideAssignment a;
+  std::vector<int>& side_of = a.side_of;
   side_of.assign(n.points.cols(), -1);
   for (Eigen::Index p = 0; p < n.points.cols(); ++p) {
     double best = n.threshold;
@@ -264,9 +273,11 @@ double assignToSides(const Normalised& n, const std::vector<Eigen::Vector2d>& ve
         side_of[p] = static_cast<int>(s);
       }
     }
-    if (side_of[p] >= 0) sum += best * best;
+    if (side_of[p] >= 0) a.residual += best * best;
   }
-  return sum;
+  const auto unassigned = std::count(side_of.begin(), side_of.end(), -1);
+  a.cost = a.residual + static_cast<double>(unassigned) * n.threshold * n.threshold;
+  return a;
 }
 
 }  // namespace
@@ -311,7 +322,7 @@ PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const Conto
   const Normalised n = normalise(points, options, 3 * sides, "polygon");
   std::vector<Line2> lines;
   std::vector<pcl::Indices> members;
-  LineSearch search(n, options.max_iterations);
+  LineSearch search(n, options.max_iterations, n.threshold);
   for (int k = 0; k < sides; ++k) {
     Line2 line;
     members.push_back(search.next(line));
@@ -337,24 +348,26 @@ PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const Conto
   std::vector<Line2> ordered;
   for (const int i : order) ordered.push_back(lines[i]);
 
+  // Alternate assignment and refit while the truncated quadratic cost decreases. With sides clipped at the
+  // vertices the alternation can cycle; stopping at the first non-decrease keeps the lowest-cost state, which does
+  // not depend on where the cycle was entered (and so not on the input's frame).
   std::vector<Eigen::Vector2d> vertices = polygonVertices(ordered);
-  std::vector<int> side_of;
-  double residual = 0.0;
+  SideAssignment assignment = assignToSides(n, vertices);
   for (int round = 0; round < options.refine_iterations; ++round) {
-    residual = assignToSides(n, vertices, side_of);
     for (int s = 0; s < sides; ++s) {
       pcl::Indices on_side;
       for (Eigen::Index p = 0; p < n.points.cols(); ++p)
-        if (side_of[p] == s) on_side.push_back(static_cast<pcl::index_t>(p));
+        if (assignment.side_of[p] == s) on_side.push_back(static_cast<pcl::index_t>(p));
       if (on_side.size() >= 2) ordered[s] = fitLine(n.points, on_side);
     }
     const std::vector<Eigen::Vector2d> next = polygonVertices(ordered);
-    double moved = 0.0;
-    for (int s = 0; s < sides; ++s) moved = std::max(moved, (next[s] - vertices[s]).norm());
+    SideAssignment next_assignment = assignToSides(n, next);
+    if (!(next_assignment.cost < assignment.cost - kConverged)) break;
     vertices = next;
-    if (moved < kConverged) break;
+    assignment = std::move(next_assignment);
   }
-  residual = assignToSides(n, vertices, side_of);
+  const std::vector<int>& side_of = assignment.side_of;
+  const double residual = assignment.residual;
 
   PolygonContour out;
   double area2 = 0.0;
@@ -410,11 +423,13 @@ void fitFamily(const Eigen::Matrix2Xd& points, const std::vector<pcl::Indices>& 
 
 struct GridAssignment {
   std::array<std::vector<pcl::Indices>, 2> per_line;
-  double residual = 0.0;
+  double residual = 0.0;  // sum of the squared distances of the assigned points
+  double cost = 0.0;      // truncated quadratic (MSAC): residual + threshold^2 per unassigned point
   pcl::Indices inliers;
 };
 
-// Each point to the nearest grid line segment (lines clipped to the outer lines of the other family).
+// Each point to the nearest grid line segment (lines clipped to the outer lines of the other family, plus the
+// threshold).
 GridAssignment assignToGrid(const Normalised& n, const std::array<Family, 2>& families) {
   GridAssignment a;
   std::array<std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>, 2> segments;
@@ -423,8 +438,12 @@ GridAssignment assignToGrid(const Normalised& n, const std::array<Family, 2>& fa
     a.per_line[f].resize(families[f].offsets.size());
     for (std::size_t j = 0; j < families[f].offsets.size(); ++j) {
       const Line2 line = families[f].line(j);
-      segments[f].emplace_back(intersect(line, other.line(0), "grid"),
-                               intersect(line, other.line(other.offsets.size() - 1), "grid"));
+      // Extended by the threshold: points that noise pushed past a line's end belong to that line, not to the
+      // outer line of the other family (which they would pull outwards, biasing the pitch up).
+      const Eigen::Vector2d a = intersect(line, other.line(0), "grid");
+      const Eigen::Vector2d b = intersect(line, other.line(other.offsets.size() - 1), "grid");
+      const Eigen::Vector2d along = (b - a).normalized() * n.threshold;
+      segments[f].emplace_back(a - along, b + along);
     }
   }
   for (Eigen::Index p = 0; p < n.points.cols(); ++p) {
@@ -445,6 +464,7 @@ GridAssignment assignToGrid(const Normalised& n, const std::array<Family, 2>& fa
     a.inliers.push_back(static_cast<pcl::index_t>(p));
     a.residual += best * best;
   }
+  a.cost = a.residual + static_cast<double>(n.points.cols() - a.inliers.size()) * n.threshold * n.threshold;
   return a;
 }
 
@@ -474,54 +494,81 @@ double leastSquaresPitch(const std::vector<double>& offsets) {
   return num / den;
 }
 
-// Lines of one family may deviate this much from the first line (radians) ...
-constexpr double kSameFamilyAngle = 10.0 * M_PI / 180.0;
-// ... and lines of the other family this much from its perpendicular: grids skewed by less than 20 degrees.
+// The second family may deviate this much from the perpendicular of the first: grids skewed by less than 20 degrees.
 constexpr double kCrossFamilyAngle = 20.0 * M_PI / 180.0;
 
-// counts[0] lines parallel to the best line, then counts[1] lines about perpendicular to it.
-bool findGridLines(const Normalised& n, const std::array<int, 2>& counts, int max_iterations,
-                   std::array<Family, 2>& families, std::array<std::vector<pcl::Indices>, 2>& per_line) {
-  LineSearch search(n, max_iterations);
-  Line2 line;
-  pcl::Indices members = search.next(line);
-  if (members.empty()) return false;
-  const Eigen::Vector2d first = line.direction, across(-first.y(), first.x());
-  families[0].direction = first;
-  per_line[0].push_back(std::move(members));
-  for (int f = 0; f < 2; ++f) {
-    while (static_cast<int>(per_line[f].size()) < counts[f]) {
-      members = f == 0 ? search.next(line, &first, kSameFamilyAngle) : search.next(line, &across, kCrossFamilyAngle);
-      if (members.empty()) return false;
-      if (per_line[f].empty()) families[f].direction = line.direction;
-      per_line[f].push_back(std::move(members));
+// Offsets of the `count` strongest lines along `direction`: peaks of the points' offsets along its normal. Each peak
+// is the densest window of one threshold's width (the other family spreads evenly across it), recentred on its
+// points' mean; windows within one threshold of an earlier peak are skipped (the threshold is below half the pitch).
+bool familyOffsets(const Normalised& n, const Eigen::Vector2d& direction, int count, std::vector<double>& offsets) {
+  const Eigen::Vector2d normal(-direction.y(), direction.x());
+  std::vector<double> x(n.points.cols());
+  for (Eigen::Index i = 0; i < n.points.cols(); ++i) x[i] = normal.dot(n.points.col(i));
+  std::sort(x.begin(), x.end());
+  const double half = n.threshold / 2;
+  auto window = [&](double centre) {
+    return std::make_pair(std::lower_bound(x.begin(), x.end(), centre - half),
+                          std::upper_bound(x.begin(), x.end(), centre + half));
+  };
+  offsets.clear();
+  for (int k = 0; k < count; ++k) {
+    std::ptrdiff_t best = 0;
+    double best_centre = 0.0;
+    for (const double centre : x) {
+      const bool taken = std::any_of(offsets.begin(), offsets.end(),
+                                     [&](double o) { return std::abs(o - centre) < n.threshold; });
+      if (taken) continue;
+      const auto [begin, end] = window(centre);
+      if (end - begin > best) {
+        best = end - begin;
+        best_centre = centre;
+      }
     }
-    families[f].offsets.assign(per_line[f].size(), 0.0);
+    if (best < 3) return false;
+    for (int round = 0; round < 2; ++round) {
+      const auto [begin, end] = window(best_centre);
+      best_centre = std::accumulate(begin, end, 0.0) / static_cast<double>(end - begin);
+    }
+    offsets.push_back(best_centre);
   }
+  std::sort(offsets.begin(), offsets.end());
   return true;
 }
 
-// Alternately assigns every point to its nearest grid line segment and refits both families, until stable.
-GridAssignment refineGrid(const Normalised& n, int rounds, std::array<Family, 2>& families,
-                          std::array<std::vector<pcl::Indices>, 2>& per_line) {
-  for (int f = 0; f < 2; ++f) {
-    fitFamily(n.points, per_line[f], families[f]);
-    sortOffsets(families[f], per_line[f]);
-  }
+// Directions from the best line and the best line about perpendicular to it (ContiguousLineModel, so diagonals
+// lose), then counts[0] and counts[1] line offsets for the two families.
+bool findGridLines(const Normalised& n, const std::array<int, 2>& counts, int max_iterations,
+                   std::array<Family, 2>& families) {
+  // The search band is half the inlier threshold: at a third of the pitch, a full-threshold band lets the
+  // diagonals' pieces join up (the threshold covers ~3 sigma of the noise, half of it still ~1.5 sigma or more).
+  const double band = n.threshold / 2;
+  Line2 first, second;
+  if (LineSearch(n, max_iterations, band).next(first).empty()) return false;
+  const Eigen::Vector2d across(-first.direction.y(), first.direction.x());
+  if (LineSearch(n, max_iterations, band).next(second, &across, kCrossFamilyAngle).empty()) return false;
+  families[0].direction = first.direction;
+  families[1].direction = second.direction;
+  return familyOffsets(n, families[0].direction, counts[0], families[0].offsets) &&
+         familyOffsets(n, families[1].direction, counts[1], families[1].offsets);
+}
+
+// Alternately assigns every point to its nearest grid line segment and refits both families, while the truncated
+// quadratic cost decreases (see fitPolygon: the first non-decrease ends it, so cycles cannot make it frame-dependent).
+GridAssignment refineGrid(const Normalised& n, int rounds, std::array<Family, 2>& families) {
+  GridAssignment assignment = assignToGrid(n, families);
   for (int round = 0; round < rounds; ++round) {
-    GridAssignment assignment = assignToGrid(n, families);
-    double moved = 0.0;
+    std::array<Family, 2> next = families;
     for (int f = 0; f < 2; ++f) {
-      const Family before = families[f];
-      fitFamily(n.points, assignment.per_line[f], families[f]);
-      sortOffsets(families[f], assignment.per_line[f]);
-      moved = std::max(moved, (families[f].direction - before.direction).norm());
-      for (std::size_t j = 0; j < before.offsets.size(); ++j)
-        moved = std::max(moved, std::abs(families[f].offsets[j] - before.offsets[j]));
+      fitFamily(n.points, assignment.per_line[f], next[f]);
+      std::vector<pcl::Indices> per_line = assignment.per_line[f];
+      sortOffsets(next[f], per_line);
     }
-    if (moved < kConverged) break;
+    GridAssignment next_assignment = assignToGrid(n, next);
+    if (!(next_assignment.cost < assignment.cost - kConverged)) break;
+    families = next;
+    assignment = std::move(next_assignment);
   }
-  return assignToGrid(n, families);
+  return assignment;
 }
 
 }  // namespace
@@ -530,8 +577,7 @@ GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const Co
   if (rows < 1 || cols < 1) throw ContourFitError("grid: needs at least 1 x 1 cells");
   const Normalised n = normalise(points, options, 3 * (rows + cols + 2), "grid");
 
-  // The best line of a grid is a grid line (ContiguousLineModel breaks diagonals into pieces), but which family it
-  // belongs to is unknown when rows != cols: try both and keep the grid that explains more points.
+  // Which family the best line belongs to is unknown when rows != cols: try both, keep the grid of lower cost.
   std::vector<std::array<int, 2>> hypotheses{{rows + 1, cols + 1}};
   if (rows != cols) hypotheses.push_back({cols + 1, rows + 1});
   bool found = false;
@@ -539,18 +585,13 @@ GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const Co
   GridAssignment best_assignment;
   for (const auto& counts : hypotheses) {
     std::array<Family, 2> families;
-    std::array<std::vector<pcl::Indices>, 2> per_line;
-    if (!findGridLines(n, counts, options.max_iterations, families, per_line)) continue;
+    if (!findGridLines(n, counts, options.max_iterations, families)) continue;
     // Family 0 holds the R+1 row lines; for a square grid, the family closer to the u axis.
     const bool swap_families = rows != cols ? counts[0] != rows + 1
                                             : std::abs(families[1].direction.x()) > std::abs(families[0].direction.x());
-    if (swap_families) {
-      std::swap(families[0], families[1]);
-      std::swap(per_line[0], per_line[1]);
-    }
-    const GridAssignment assignment = refineGrid(n, options.refine_iterations, families, per_line);
-    if (!found || assignment.inliers.size() > best_assignment.inliers.size() ||
-        (assignment.inliers.size() == best_assignment.inliers.size() && assignment.residual < best_assignment.residual)) {
+    if (swap_families) std::swap(families[0], families[1]);
+    const GridAssignment assignment = refineGrid(n, options.refine_iterations, families);
+    if (!found || assignment.cost < best_assignment.cost) {
       found = true;
       best = families;
       best_assignment = assignment;

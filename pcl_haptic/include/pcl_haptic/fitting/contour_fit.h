@@ -39,7 +39,7 @@ class ContourFitError : public std::runtime_error {
 struct ContourFitOptions {
   double threshold = 0.0;       ///< inlier distance to the contour (point units); must be > 0
   int max_iterations = 5000;    ///< RANSAC iterations per primitive (PCL stops earlier at probability 0.99)
-  int refine_iterations = 20;   ///< assignment / refit rounds for polygons and grids
+  int refine_iterations = 50;   ///< assignment / refit rounds for polygons and grids (at most)
 };
 
 struct CircleContour {
