@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
           c["center_uv"] = io::toJson(circle.center);
           c["radius"] = circle.radius;
           c["rms"] = circle.rms;
+          c["coverage"] = circle.coverage;
           c["inliers"] = circle.inliers.size();
           tool.info("circle: radius " + mm(circle.radius) + " mm, radial RMS " + mm(circle.rms) + " mm, " +
                     std::to_string(circle.inliers.size()) + " inliers");
@@ -147,6 +148,7 @@ int main(int argc, char** argv) {
           c["side_lengths"] = polygon.side_lengths;
           c["interior_angles_deg"] = polygon.interior_angles_deg;
           c["rms"] = polygon.rms;
+          c["coverage"] = polygon.coverage;
           c["inliers"] = polygon.inliers.size();
           std::ostringstream angles;
           for (const double a : polygon.interior_angles_deg) angles << (angles.tellp() > 0 ? ", " : "") << std::fixed << std::setprecision(2) << a;
@@ -164,6 +166,7 @@ int main(int argc, char** argv) {
                              io::toJson(Eigen::Vector3d(plane.fromPlane(grid.directions[1]) - origin))};
           c["corners"] = points3d(corners, plane);
           c["rms"] = grid.rms;
+          c["coverage"] = grid.coverage;
           c["inliers"] = grid.inliers.size();
           std::ostringstream angle;
           angle << std::fixed << std::setprecision(2) << grid.angle_deg;

@@ -101,6 +101,34 @@ Eigen::Vector2d intersect(const Line2& a, const Line2& b, const std::string& wha
   return a.point + t * a.direction;
 }
 
+// Fraction of equal bins of [0, 1] that hold at least one of the positions `t`: how much of a traced line (or the
+// circle) has points. Bins are about a threshold wide, but at least 3 points per bin on average, so that
+// sparse clouds are not penalised, and 4 to 200 of them.
+double coverage(const std::vector<double>& t, double length, double threshold) {
+  if (t.empty()) return 0.0;
+  const double by_length = threshold > 0 ? length / threshold : 200.0;
+  const int bins = static_cast<int>(std::clamp(std::min(by_length, t.size() / 3.0), 4.0, 200.0));
+  std::vector<bool> filled(bins, false);
+  for (const double x : t) filled[std::clamp(static_cast<int>(x * bins), 0, bins - 1)] = true;
+  return static_cast<double>(std::count(filled.begin(), filled.end(), true)) / bins;
+}
+
+// Positions along the segment [a, b] (0 at a, 1 at b) of the given points.
+std::vector<double> positionsAlong(const Eigen::Matrix2Xd& points, const pcl::Indices& indices, const Eigen::Vector2d& a,
+                                   const Eigen::Vector2d& b) {
+  std::vector<double> t;
+  const Eigen::Vector2d ab = b - a;
+  for (const auto i : indices) t.push_back(std::clamp((points.col(i) - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0));
+  return t;
+}
+
+void checkCoverage(double value, double minimum, const std::string& what) {
+  if (value < minimum)
+    throw ContourFitError(what + " is only " + std::to_string(static_cast<int>(std::lround(100 * value))) +
+                          " % covered by points (minimum " + std::to_string(static_cast<int>(std::lround(100 * minimum))) +
+                          " %): the cloud does not look like this shape");
+}
+
 // A traced line is a contiguous run of contacts. PCL's line model scores every point in a band around the line,
 // so with a band comparable to a grid's pitch a diagonal that collects the crossings of all grid lines outscores a
 // true line. This model scores only the longest run of band points whose gaps along the line are at most
@@ -313,6 +341,13 @@ CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions&
   out.center = n.restore(center);
   out.radius = coefficients[2] * n.scale;
   out.rms = std::sqrt(sum / static_cast<double>(inliers.size())) * n.scale;
+  std::vector<double> angles;
+  for (const auto i : inliers) {
+    const Eigen::Vector2d q = n.points.col(i) - center;
+    angles.push_back((std::atan2(q.y(), q.x()) + M_PI) / (2 * M_PI));
+  }
+  out.coverage = coverage(angles, 2 * M_PI * coefficients[2], n.threshold);
+  checkCoverage(out.coverage, options.min_coverage, "circle: the circle");
   out.inliers = std::move(inliers);
   return out;
 }
@@ -370,6 +405,16 @@ PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const Conto
   const double residual = assignment.residual;
 
   PolygonContour out;
+  out.coverage = 1.0;
+  for (int s = 0; s < sides; ++s) {
+    pcl::Indices on_side;
+    for (Eigen::Index p = 0; p < n.points.cols(); ++p)
+      if (side_of[p] == s) on_side.push_back(static_cast<pcl::index_t>(p));
+    const Eigen::Vector2d& a = vertices[s];
+    const Eigen::Vector2d& b = vertices[(s + 1) % sides];
+    out.coverage = std::min(out.coverage, coverage(positionsAlong(n.points, on_side, a, b), (b - a).norm(), n.threshold));
+  }
+  checkCoverage(out.coverage, options.min_coverage, "polygon: a side");
   double area2 = 0.0;
   for (int s = 0; s < sides; ++s) area2 += cross(vertices[s], vertices[(s + 1) % sides]);
   if (area2 < 0) std::reverse(vertices.begin(), vertices.end());
@@ -621,6 +666,17 @@ GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const Co
                  n.restore(intersect(best[0].line(last0), best[1].line(last1), "grid")),
                  n.restore(intersect(best[0].line(last0), best[1].line(0), "grid"))};
   out.rms = std::sqrt(best_assignment.residual / static_cast<double>(best_assignment.inliers.size())) * n.scale;
+  out.coverage = 1.0;
+  for (int f = 0; f < 2; ++f) {
+    const Family& other = best[1 - f];
+    for (std::size_t j = 0; j < best[f].offsets.size(); ++j) {
+      const Eigen::Vector2d a = intersect(best[f].line(j), other.line(0), "grid");
+      const Eigen::Vector2d b = intersect(best[f].line(j), other.line(other.offsets.size() - 1), "grid");
+      out.coverage = std::min(out.coverage, coverage(positionsAlong(n.points, best_assignment.per_line[f][j], a, b),
+                                                     (b - a).norm(), n.threshold));
+    }
+  }
+  checkCoverage(out.coverage, options.min_coverage, "grid: a grid line");
   out.inliers = std::move(best_assignment.inliers);
   return out;
 }

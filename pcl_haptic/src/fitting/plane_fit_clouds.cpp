@@ -78,7 +78,8 @@ pcl::PCLPointCloud2 colorByPlaneDistance(const pcl::PCLPointCloud2& cloud, const
     const std::uint32_t rgb = planeDistanceColor(plane.distances[i], scale);
     std::memcpy(rgb_only.data.data() + 4 * i, &rgb, sizeof rgb);
   }
-  if (!pcl::concatenateFields(cloud, rgb_only, out)) throw std::runtime_error("cannot add the rgb field");
+  // PCL lists the second cloud's fields first: this order gives x y z ... rgb.
+  if (!pcl::concatenateFields(rgb_only, cloud, out)) throw std::runtime_error("cannot add the rgb field");
   return out;
 }
 
@@ -105,7 +106,7 @@ pcl::PCLPointCloud2 projectOntoPlane(const pcl::PCLPointCloud2& cloud, const Pla
   }
   pcl::PCLPointCloud2 uv_blob, out;
   pcl::toPCLPointCloud2(uv, uv_blob);
-  if (!pcl::concatenateFields(projected, uv_blob, out)) throw std::runtime_error("cannot add the u, v fields");
+  if (!pcl::concatenateFields(uv_blob, projected, out)) throw std::runtime_error("cannot add the u, v fields");
   return out;
 }
 

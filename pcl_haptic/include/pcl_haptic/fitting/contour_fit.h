@@ -40,12 +40,16 @@ struct ContourFitOptions {
   double threshold = 0.0;       ///< inlier distance to the contour (point units); must be > 0
   int max_iterations = 5000;    ///< RANSAC iterations per primitive (PCL stops earlier at probability 0.99)
   int refine_iterations = 50;   ///< assignment / refit rounds for polygons and grids (at most)
+  /// Every traced line (polygon side, grid line) or the circle must have points along at least this fraction of its
+  /// length (see `coverage` in the results); below it the fit is refused: the cloud is not that shape.
+  double min_coverage = 0.5;
 };
 
 struct CircleContour {
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
   double radius = 0.0;
   double rms = 0.0;      ///< RMS of the inliers' radial residuals |p - c| - r
+  double coverage = 0.0; ///< fraction of the circle's angle bins holding inliers
   pcl::Indices inliers;  ///< columns of the input within the threshold of the circle
 };
 
@@ -54,6 +58,7 @@ struct PolygonContour {
   std::vector<double> side_lengths;          ///< side i joins vertex i and vertex i+1
   std::vector<double> interior_angles_deg;   ///< at vertex i, degrees
   double rms = 0.0;                          ///< RMS distance of the inliers to their side
+  double coverage = 0.0;                     ///< smallest fraction of a side's length bins holding its points
   pcl::Indices inliers;
 };
 
@@ -68,6 +73,7 @@ struct GridContour {
   double angle_deg = 0.0;                     ///< angle between the two families, in (0, 90]
   std::array<Eigen::Vector2d, 4> corners;     ///< intersections of the outer lines
   double rms = 0.0;                           ///< RMS distance of the inliers to their grid line
+  double coverage = 0.0;                      ///< smallest fraction of a grid line's length bins holding its points
   pcl::Indices inliers;
 };
 
