@@ -308,6 +308,44 @@ SideAssignment assignToSides(const Normalised& n, const std::vector<Eigen::Vecto
   return a;
 }
 
+// Alternate assignment and refit while the truncated quadratic cost decreases. With sides clipped at the vertices
+// the alternation can cycle; stopping at the first non-decrease keeps the lowest-cost state, which does not depend
+// on where the cycle was entered (and so not on the input's frame).
+SideAssignment refinePolygon(const Normalised& n, int rounds, std::vector<Eigen::Vector2d>& vertices) {
+  const int sides = static_cast<int>(vertices.size());
+  SideAssignment assignment = assignToSides(n, vertices);
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<Line2> lines(sides);
+    for (int s = 0; s < sides; ++s) {
+      pcl::Indices on_side;
+      for (Eigen::Index p = 0; p < n.points.cols(); ++p)
+        if (assignment.side_of[p] == s) on_side.push_back(static_cast<pcl::index_t>(p));
+      if (on_side.size() >= 2)
+        lines[s] = fitLine(n.points, on_side);
+      else
+        lines[s] = {vertices[s], (vertices[(s + 1) % sides] - vertices[s]).normalized()};
+    }
+    const std::vector<Eigen::Vector2d> next = polygonVertices(lines);
+    SideAssignment next_assignment = assignToSides(n, next);
+    if (!(next_assignment.cost < assignment.cost - kConverged)) break;
+    vertices = next;
+    assignment = std::move(next_assignment);
+  }
+  return assignment;
+}
+
+// 1.4826 x the median distance of the assigned points to their side: the in-plane noise, robust to the clutter.
+double robustSigma(const Normalised& n, const std::vector<Eigen::Vector2d>& vertices, const SideAssignment& a) {
+  std::vector<double> distances;
+  const std::size_t k = vertices.size();
+  for (Eigen::Index p = 0; p < n.points.cols(); ++p)
+    if (a.side_of[p] >= 0)
+      distances.push_back(segmentDistance(n.points.col(p), vertices[a.side_of[p]], vertices[(a.side_of[p] + 1) % k]));
+  if (distances.empty()) return 0.0;
+  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+  return 1.4826 * distances[distances.size() / 2];
+}
+
 }  // namespace
 
 CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options) {
@@ -383,23 +421,19 @@ PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const Conto
   std::vector<Line2> ordered;
   for (const int i : order) ordered.push_back(lines[i]);
 
-  // Alternate assignment and refit while the truncated quadratic cost decreases. With sides clipped at the
-  // vertices the alternation can cycle; stopping at the first non-decrease keeps the lowest-cost state, which does
-  // not depend on where the cycle was entered (and so not on the input's frame).
   std::vector<Eigen::Vector2d> vertices = polygonVertices(ordered);
-  SideAssignment assignment = assignToSides(n, vertices);
-  for (int round = 0; round < options.refine_iterations; ++round) {
-    for (int s = 0; s < sides; ++s) {
-      pcl::Indices on_side;
-      for (Eigen::Index p = 0; p < n.points.cols(); ++p)
-        if (assignment.side_of[p] == s) on_side.push_back(static_cast<pcl::index_t>(p));
-      if (on_side.size() >= 2) ordered[s] = fitLine(n.points, on_side);
+  SideAssignment assignment = refinePolygon(n, options.refine_iterations, vertices);
+  // The default threshold comes from the plane's sigma and admits clutter near the sides, which pulls them. Once the
+  // sides are found, the in-plane noise is known from their residuals: refine again within 3 robust sigmas of it.
+  Normalised tight = n;
+  tight.threshold = std::clamp(3.0 * robustSigma(n, vertices, assignment), n.threshold / 4, n.threshold);
+  if (tight.threshold < n.threshold) {
+    std::vector<Eigen::Vector2d> tight_vertices = vertices;
+    SideAssignment tight_assignment = refinePolygon(tight, options.refine_iterations, tight_vertices);
+    if (std::count(tight_assignment.side_of.begin(), tight_assignment.side_of.end(), -1) < n.points.cols()) {
+      vertices = tight_vertices;
+      assignment = std::move(tight_assignment);
     }
-    const std::vector<Eigen::Vector2d> next = polygonVertices(ordered);
-    SideAssignment next_assignment = assignToSides(n, next);
-    if (!(next_assignment.cost < assignment.cost - kConverged)) break;
-    vertices = next;
-    assignment = std::move(next_assignment);
   }
   const std::vector<int>& side_of = assignment.side_of;
   const double residual = assignment.residual;
