@@ -67,6 +67,14 @@ pcd_sample_contour -q --shape triangle --points 100 --outliers 0.2 --truth "$T/t
 [ "$(tail -n 100 "$T/labels.pcd" | grep -c ' 1$')" = 20 ] || fail "20 outliers labelled 1"
 [ "$(json "$T/truth.json" .outliers)" = 20 ] || fail "truth outliers"
 
+# Scale invariance: the same triangle in millimetres gives the same figures x 1000 (the defaults scale with sigma).
+pcd_sample_contour -q --shape triangle --size 160 --center 0,0,500 --plane-noise 5 --in-plane-noise 2.5 --seed 3 - \
+  | pcd_fit_plane -q --contour polygon - > "$T/mm.json"
+pcd_sample_contour -q --shape triangle --plane-noise 0.005 --in-plane-noise 0.0025 --seed 3 - \
+  | pcd_fit_plane -q --contour polygon - > "$T/m.json"
+near "$(json "$T/mm.json" .sigma)" "$(json "$T/m.json" '.sigma * 1000')" 1e-3
+near "$(json "$T/mm.json" '.contour.side_lengths | add')" "$(json "$T/m.json" '.contour.side_lengths | add * 1000')" 0.05
+
 # Bad input: exit 1 with the file named.
 cat > "$T/line.pcd" <<PCD
 # .PCD v0.7
@@ -93,6 +101,9 @@ head -n 11 "$T/line.pcd" | sed 's/POINTS 4/POINTS 2/; s/WIDTH 4/WIDTH 2/' > "$T/
 printf '0 0 1\n1 0 1\n' >> "$T/two.pcd"
 expect_exit 1 pcd_fit_plane "$T/two.pcd"
 expect_contains "$T/stderr" "at least 3 points"
+{ head -n 11 "$T/line.pcd" | sed 's/POINTS 4/POINTS 2/; s/WIDTH 4/WIDTH 2/'; printf 'nan 0 0\n0 nan 1\n'; } > "$T/nan.pcd"
+expect_exit 1 pcd_fit_plane "$T/nan.pcd"
+expect_contains "$T/stderr" "nan.pcd: a plane needs at least 3 points, got 0"
 expect_exit 1 pcd_fit_plane - < /dev/null
 expect_contains "$T/stderr" "<stdin>: is empty"
 pcd_sample_contour -q --shape circle - > "$T/circle.pcd"
