@@ -14,7 +14,10 @@ set(PCL_HAPTIC_GEOMETRY_SOURCES
 set(PCL_HAPTIC_FITTING_SOURCES
   src/fitting/plane_fit.cpp
   src/fitting/plane_fit_clouds.cpp
-  src/fitting/contour_fit.cpp
+  src/fitting/contour_fit_lines.cpp
+  src/fitting/contour_fit_circle.cpp
+  src/fitting/contour_fit_polygon.cpp
+  src/fitting/contour_fit_grid.cpp
 )
 set(PCL_HAPTIC_SAC_SOURCES)
 

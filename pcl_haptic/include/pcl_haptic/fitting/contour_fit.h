@@ -4,14 +4,19 @@
  * least-squares refinement on the inliers gives the measured lengths and angles.
  *
  *   circle   SampleConsensusModelCircle2D + RANSAC, refined by the model's Levenberg-Marquardt (geometric) fit.
- *   polygon  K sides by sequential RANSAC lines (SampleConsensusModelLine, each refined by PCA and its inliers
- *            removed), ordered by angle around their centre, neighbours intersected; then alternately each point
- *            is assigned to its nearest side (within the threshold) and each side refitted by orthogonal regression
- *            until the vertices settle. Convex polygons.
- *   grid     R x C cells = R+1 and C+1 lines: sequential RANSAC lines, split into two direction families, then per
- *            family a common direction (pooled within-line covariance) and offsets; the pitch is the least-squares
- *            spacing of the sorted offsets. Points are reassigned to the nearest grid line segment and the families
- *            refitted until stable. The threshold must be below half the pitch.
+ *   polygon  K sides found one after another by RANSAC with a contiguous-run line model (a subclass of PCL's
+ *            SampleConsensusModelLine that scores the longest gap-free run of band points), each refined by
+ *            orthogonal regression; ordered by angle around their centre, neighbours intersected. Then each point is
+ *            assigned to its nearest side (within the threshold) and the sides refitted while the truncated
+ *            quadratic (MSAC) cost decreases, once more within 3 robust sigma of the residuals. Convex polygons.
+ *   grid     R x C cells = R+1 and C+1 lines. Directions from the best contiguous line and the best one within 20 deg
+ *            of its perpendicular; each family's offsets are the densest windows of the points' offsets along its
+ *            normal. Then points are assigned to the nearest grid line segment and the families refitted (common
+ *            direction, one offset per line) while the MSAC cost decreases; the pitch is the least-squares spacing.
+ *            The threshold must be below half the pitch.
+ *
+ * Every fit must cover its shape: each side / grid line / the circle needs points along at least min_coverage of
+ * its length, otherwise ContourFitError (a cloud that is not that shape is refused, not fitted wrongly).
  *
  * Coordinates are normalised internally (centred, unit RMS radius), so results are scale- and frame-invariant; the
  * threshold (inlier distance to the contour) is in the units of the points. Failures throw ContourFitError.
