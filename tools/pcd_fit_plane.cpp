@@ -10,6 +10,7 @@
 #include <pcl/point_types.h>
 
 #include <iomanip>
+#include <stdexcept>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -87,6 +88,8 @@ int main(int argc, char** argv) {
     const std::string name = io::isStdStream(input) ? "<stdin>" : input;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points dropped");
+    // PCL 1.13's fromPCLPointCloud2 indexes element 0 of an empty cloud (UBSan): say what is wrong first.
+    if (blob.width * blob.height == 0) throw std::runtime_error(name + ": a plane needs at least 3 points, got 0");
     auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     pcl::fromPCLPointCloud2(blob, *cloud);
 
