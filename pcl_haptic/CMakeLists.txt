@@ -15,8 +15,16 @@ set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/synthetic_cloud.cpp
   src/geometry/surface_distance.cpp
   src/geometry/superquadric_mesh.cpp
+  src/geometry/contour_sampler.cpp
 )
-set(PCL_HAPTIC_FITTING_SOURCES)
+set(PCL_HAPTIC_FITTING_SOURCES
+  src/fitting/plane_fit.cpp
+  src/fitting/plane_fit_clouds.cpp
+  src/fitting/contour_fit_lines.cpp
+  src/fitting/contour_fit_circle.cpp
+  src/fitting/contour_fit_polygon.cpp
+  src/fitting/contour_fit_grid.cpp
+)
 set(PCL_HAPTIC_SAC_SOURCES)
 
 configure_file(include/pcl_haptic/version.h.in ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h @ONLY)

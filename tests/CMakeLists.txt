@@ -20,6 +20,9 @@ pcl_haptic_add_test(test_synthetic_cloud test_synthetic_cloud.cpp)
 pcl_haptic_add_test(test_surface_distance test_surface_distance.cpp)
 pcl_haptic_add_test(test_superquadric_mesh test_superquadric_mesh.cpp)
 pcl_haptic_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
+pcl_haptic_add_test(test_plane_fit test_plane_fit.cpp)
+pcl_haptic_add_test(test_contour_fit test_contour_fit.cpp)
+pcl_haptic_add_test(test_contour_sampler test_contour_sampler.cpp)
 
 # End-to-end tests: the real tools on generated data, driven by shell scripts.
 function(pcl_haptic_add_e2e name)
@@ -29,6 +32,7 @@ endfunction()
 
 pcl_haptic_add_e2e(remove_outliers)
 pcl_haptic_add_e2e(sample_superquadric)
+pcl_haptic_add_e2e(fit_plane)
 
 if(PCL_HAPTIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -14,3 +14,5 @@ endfunction()
 
 pcl_haptic_add_tool(pcd_remove_outliers)
 pcl_haptic_add_tool(pcd_sample_superquadric)
+pcl_haptic_add_tool(pcd_sample_contour)
+pcl_haptic_add_tool(pcd_fit_plane)

@@ -2,3 +2,6 @@
 add_executable(bench_superquadric_geometry bench_superquadric_geometry.cpp)
 target_link_libraries(bench_superquadric_geometry PRIVATE pcl_haptic)
 target_compile_options(bench_superquadric_geometry PRIVATE ${PCL_HAPTIC_WARNINGS})
+add_executable(bench_plane_contours bench_plane_contours.cpp)
+target_link_libraries(bench_plane_contours PRIVATE pcl_haptic)
+target_compile_options(bench_plane_contours PRIVATE ${PCL_HAPTIC_WARNINGS})
