@@ -10,7 +10,10 @@ set(PCL_HAPTIC_FILTER_SOURCES
 set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/superquadric.cpp
 )
-set(PCL_HAPTIC_FITTING_SOURCES)
+set(PCL_HAPTIC_FITTING_SOURCES
+  src/fitting/superquadric_refiner.cpp
+  src/fitting/superquadric_fit.cpp
+)
 set(PCL_HAPTIC_SAC_SOURCES)
 
 configure_file(include/pcl_haptic/version.h.in ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h @ONLY)

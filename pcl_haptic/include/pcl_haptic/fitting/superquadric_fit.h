@@ -1,0 +1,87 @@
+/*
+ * Robust superquadric fitting of a point set: the algorithm behind SuperquadricFitter<PointT>, on plain Eigen
+ * points (cloud frame). See docs/superquadric_fitting.md for the method and the benchmark behind its choices.
+ *
+ *  1. normalise (centroid, RMS radius) so the fit is scale and frame invariant;
+ *  2. initial poses from voxel-weighted, trimmed moments (PCA) of a subsample (at most `max_consensus_points`);
+ *  3. several starts: each PCA axis as the model's z axis; each start is refined by Levenberg-Marquardt with a
+ *     Cauchy loss (robust to outliers), and the best one by a truncated (MSAC) score is expanded by the
+ *     superquadric's symmetries (axis permutation with eps swap; eps2 -> 2 - eps2 with a 45 degree twist);
+ *  4. consensus on the residuals: inliers are the points within the threshold (given, or automatic:
+ *     3 x 1.4826 x the median absolute residual of the best start);
+ *  5. a final least-squares refinement (Huber loss at the threshold) on all inliers of the full cloud, with
+ *     parameter standard deviations.
+ * With a support plane the model's z axis is the plane normal, the rotation a yaw about it, and the model rests on
+ * the plane (or, rest_on_support = false, is only kept above it).
+ */
+#pragma once
+
+#include "pcl_haptic/fitting/superquadric_refiner.h"
+#include "pcl_haptic/geometry/superquadric.h"
+
+#include <pcl/types.h>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pcl_haptic {
+
+/// A cloud that cannot be fitted (too few points, collinear, coplanar, non-finite); what() says why.
+class FitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SuperquadricFitterOptions {
+  bool fit_taper = true;                ///< false: tx = ty = 0 (11 parameters)
+  double threshold = 0.0;               ///< inlier distance (radial, cloud units); <= 0: automatic from the data
+  std::optional<Eigen::Vector4d> support_plane;  ///< ax + by + cz + d = 0, normal towards the object
+  bool rest_on_support = true;          ///< with a support plane: the model stands on it (else: only above it)
+  bool reject_outliers = true;          ///< false: plain radial least squares from one start (the baseline)
+  bool compute_stddev = true;
+  std::size_t max_consensus_points = 300;  ///< subsample size for the starts and the consensus stage
+  unsigned seed = 1;                    ///< for the subsample
+};
+
+/// Plain-word shape classes read off the parameters (see classifySuperquadric).
+enum class ShapeClass { box, cylinder, sphere, ellipsoid, wedge, other };
+std::string toString(ShapeClass shape);
+
+/// The shape class rule (sizes compared relative to the largest; "round" = eps within 0.3 of 1, "flat" = eps <= 0.4):
+///  wedge:     max |taper| >= 0.5;
+///  sphere:    eps1, eps2 round and all sizes within 15 % of each other;
+///  ellipsoid: eps1, eps2 round;
+///  box:       eps1, eps2 flat;
+///  cylinder:  eps1 flat and eps2 round (round cross-section, flat ends) -- or any axis permutation of that;
+///  other:     everything else.
+ShapeClass classifySuperquadric(const Superquadric& sq);
+
+struct SuperquadricFitTimings {
+  double total_ms = 0, starts_ms = 0, final_ms = 0, stddev_ms = 0;
+};
+
+struct SuperquadricFit {
+  Superquadric model;
+  SuperquadricStdDev stddev;
+  bool has_stddev = false;
+  pcl::Indices inliers;   ///< indices into the fitted points
+  pcl::Indices outliers;
+  double rms = 0;         ///< RMS radial distance of the inliers, cloud units
+  double threshold = 0;   ///< inlier threshold used, cloud units
+  ShapeClass shape = ShapeClass::other;
+  int starts = 0;         ///< LM starts tried
+  SuperquadricFitTimings timings;
+};
+
+/// Fits `points` (cloud frame). Throws FitError for clouds that cannot be fitted, std::invalid_argument for bad
+/// options.
+SuperquadricFit fitSuperquadric(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitterOptions& options);
+
+/// Fewest points a fit accepts.
+constexpr std::size_t kMinSuperquadricFitPoints = 20;
+
+}  // namespace pcl_haptic

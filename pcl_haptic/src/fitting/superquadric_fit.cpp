@@ -1,0 +1,385 @@
+#include "pcl_haptic/fitting/superquadric_fit.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <unordered_map>
+
+namespace pcl_haptic {
+namespace {
+
+using Points = std::vector<Eigen::Vector3d>;
+using Clock = std::chrono::steady_clock;
+
+double elapsedMs(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+// ---- tuning, in normalised units (the cloud's RMS radius is 1); see docs/superquadric_fitting.md ----
+/// Cauchy scale of the robust starts: about twice the benchmark's 2 % noise, far below outlier distances.
+constexpr double kStartLossScale = 0.08;
+/// LM iterations per start (they converge in fewer; a bad start is not worth more).
+constexpr int kStartIterations = 25;
+/// Automatic threshold = kSigmaMultiple x robust sigma of the residuals, at least kMinThreshold.
+constexpr double kSigmaMultiple = 3.0;
+constexpr double kMinThreshold = 2e-3;
+/// Voxel side for the density weights of the moments.
+constexpr double kVoxelSide = 0.1;
+/// Fraction of points (largest Mahalanobis distance) dropped from the second pass of the moments.
+constexpr double kTrimFraction = 0.15;
+/// Percentiles of the projections that give the initial extents (robust to a few outliers).
+constexpr double kLowPercentile = 0.04, kHighPercentile = 0.96;
+
+double percentile(std::vector<double> v, double q) {
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+/// 1 / (points in the same voxel): uneven density (revisited spots) must not dominate the moments.
+std::vector<double> voxelWeights(const Points& points, double side) {
+  auto key = [side](const Eigen::Vector3d& p) {
+    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x() / side)),
+                       y = static_cast<std::int64_t>(std::floor(p.y() / side)),
+                       z = static_cast<std::int64_t>(std::floor(p.z() / side));
+    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
+  };
+  std::unordered_map<std::int64_t, int> counts;
+  counts.reserve(points.size());
+  for (const auto& p : points) ++counts[key(p)];
+  std::vector<double> w(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) w[i] = 1.0 / counts[key(points[i])];
+  return w;
+}
+
+struct Frame {
+  Eigen::Vector3d mean;
+  Eigen::Matrix3d axes;     ///< columns: principal axes, decreasing variance
+  Eigen::Vector3d variances;
+};
+
+Frame weightedMoments(const Points& points, const std::vector<double>& w, const std::vector<char>& use) {
+  double total = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (use[i]) { mean += w[i] * points[i]; total += w[i]; }
+  mean /= total;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (use[i]) { const Eigen::Vector3d d = points[i] - mean; cov += w[i] * d * d.transpose(); }
+  cov /= total;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  Frame f;
+  f.mean = mean;
+  for (int j = 0; j < 3; ++j) {
+    f.axes.col(j) = es.eigenvectors().col(2 - j);
+    f.variances[j] = std::max(0.0, es.eigenvalues()[2 - j]);
+  }
+  if (f.axes.determinant() < 0) f.axes.col(2) = -f.axes.col(2);
+  return f;
+}
+
+/// Voxel-weighted moments, computed twice: the second pass drops the points farthest (Mahalanobis) from the first.
+Frame robustMoments(const Points& points) {
+  const std::vector<double> w = voxelWeights(points, kVoxelSide);
+  std::vector<char> use(points.size(), 1);
+  Frame f = weightedMoments(points, w, use);
+  std::vector<double> d(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d local = f.axes.transpose() * (points[i] - f.mean);
+    d[i] = (local.array().square() / (f.variances.array() + 1e-12)).sum();
+  }
+  const double cut = percentile(d, 1.0 - kTrimFraction);
+  for (std::size_t i = 0; i < points.size(); ++i) use[i] = d[i] <= cut;
+  return weightedMoments(points, w, use);
+}
+
+/// A start: model axes R (columns), extents and centre from robust percentiles of the projections.
+Superquadric startFromAxes(const Points& points, const Eigen::Matrix3d& R, const Eigen::Vector3d& origin) {
+  Superquadric sq;
+  sq.rotation = R;
+  Eigen::Vector3d mid;
+  std::vector<double> proj(points.size());
+  for (int j = 0; j < 3; ++j) {
+    for (std::size_t i = 0; i < points.size(); ++i) proj[i] = R.col(j).dot(points[i] - origin);
+    const double lo = percentile(proj, kLowPercentile), hi = percentile(proj, kHighPercentile);
+    sq.size[j] = std::max(0.5 * (hi - lo), 0.02);
+    mid[j] = 0.5 * (hi + lo);
+  }
+  sq.center = origin + R * mid;
+  return sq;
+}
+
+/// The axis assignment with PCA axis k as the model's z axis (right-handed).
+Eigen::Matrix3d axesWithZ(const Eigen::Matrix3d& pca, int k) {
+  Eigen::Matrix3d R;
+  R.col(2) = pca.col(k);
+  R.col(0) = pca.col((k + 1) % 3);
+  R.col(1) = R.col(2).cross(R.col(0));
+  return R;
+}
+
+/// The symmetric re-parameterisations of a fitted model that describe (nearly) the same surface with other axes:
+/// the escape routes from a local minimum (EMS's "S-step").
+std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool support) {
+  std::vector<Superquadric> out;
+  if (!support) {
+    // Model x (or y) becomes z: permute the axes cyclically and swap the exponents.
+    for (int shift = 1; shift <= 2; ++shift) {
+      Superquadric c = sq;
+      for (int j = 0; j < 3; ++j) {
+        c.rotation.col(j) = sq.rotation.col((j + shift) % 3);
+        c.size[j] = sq.size[(j + shift) % 3];
+      }
+      c.epsilon = Eigen::Vector2d(sq.epsilon[1], sq.epsilon[0]);
+      c.taper.setZero();
+      out.push_back(c);
+    }
+  }
+  // eps2 <-> 2 - eps2 with a 45 degree twist about z: a square cross-section is a diamond turned by 45 degrees.
+  Superquadric d = sq;
+  d.epsilon[1] = std::clamp(2.0 - sq.epsilon[1], kMinEpsilon, kMaxEpsilon);
+  const double factor = std::pow(2.0, (1.0 - sq.epsilon[1]) / 2.0);
+  const double mean_xy = 0.5 * (sq.size[0] + sq.size[1]) * factor;
+  d.size[0] = d.size[1] = mean_xy;
+  d.rotation = sq.rotation * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  d.taper.setZero();
+  out.push_back(d);
+  return out;
+}
+
+std::vector<double> residuals(const Superquadric& sq, const Points& points) {
+  std::vector<double> r(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) r[i] = sq.signedRadialDistance(points[i]);
+  return r;
+}
+
+/// Robust sigma of the residuals: 1.4826 x median |r|.
+double robustSigma(const std::vector<double>& r) {
+  std::vector<double> a(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) a[i] = std::abs(r[i]);
+  return 1.4826 * percentile(a, 0.5);
+}
+
+void checkCloud(const Points& points) {
+  if (points.size() < kMinSuperquadricFitPoints)
+    throw FitError("a superquadric fit needs at least " + std::to_string(kMinSuperquadricFitPoints) +
+                   " points, got " + std::to_string(points.size()));
+  for (const auto& p : points)
+    if (!p.allFinite()) throw FitError("the cloud has non-finite points (NaN or infinity)");
+}
+
+}  // namespace
+
+std::string toString(ShapeClass shape) {
+  switch (shape) {
+    case ShapeClass::box: return "box";
+    case ShapeClass::cylinder: return "cylinder";
+    case ShapeClass::sphere: return "sphere";
+    case ShapeClass::ellipsoid: return "ellipsoid";
+    case ShapeClass::wedge: return "wedge";
+    case ShapeClass::other: break;
+  }
+  return "other";
+}
+
+ShapeClass classifySuperquadric(const Superquadric& sq) {
+  auto round = [](double e) { return std::abs(e - 1.0) <= 0.3; };
+  auto flat = [](double e) { return e <= 0.4; };
+  const double e1 = sq.epsilon[0], e2 = sq.epsilon[1];
+  if (sq.taper.cwiseAbs().maxCoeff() >= 0.5) return ShapeClass::wedge;
+  if (round(e1) && round(e2))
+    return sq.size.minCoeff() >= 0.85 * sq.size.maxCoeff() ? ShapeClass::sphere : ShapeClass::ellipsoid;
+  if (flat(e1) && flat(e2)) return ShapeClass::box;
+  if (flat(e1) && round(e2)) return ShapeClass::cylinder;
+  return ShapeClass::other;
+}
+
+SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOptions& options) {
+  const auto t0 = Clock::now();
+  checkCloud(input);
+  if (options.threshold < 0 || !std::isfinite(options.threshold))
+    throw std::invalid_argument("the inlier threshold must be finite and >= 0 (0: automatic)");
+
+  // Normalised frame: centroid at the origin, unit RMS radius.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : input) mean += p;
+  mean /= static_cast<double>(input.size());
+  double sum_sq = 0;
+  for (const auto& p : input) sum_sq += (p - mean).squaredNorm();
+  const double scale = std::sqrt(sum_sq / input.size());
+  if (!(scale > 0) || !std::isfinite(scale)) throw FitError("all points coincide");
+  Points points(input.size());
+  for (std::size_t i = 0; i < input.size(); ++i) points[i] = (input[i] - mean) / scale;
+
+  // Degenerate shapes: the spread across the thinnest direction relative to the widest.
+  {
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) cov += p * p.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / points.size());
+    const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0);  // increasing
+    if (ev[1] < 1e-10 * ev[2]) throw FitError("all points are collinear: a superquadric needs a 3D cloud");
+    if (ev[0] < 1e-10 * ev[2]) throw FitError("all points are coplanar: a superquadric needs a 3D cloud");
+  }
+
+  // Support plane in the normalised frame.
+  std::optional<Eigen::Vector4d> plane;
+  if (options.support_plane) {
+    const Eigen::Vector4d& pl = *options.support_plane;
+    const double norm = pl.head<3>().norm();
+    if (!pl.allFinite() || !(norm > 0)) throw std::invalid_argument("the support plane needs a non-zero normal");
+    const Eigen::Vector3d n = pl.head<3>() / norm;
+    plane = Eigen::Vector4d(n.x(), n.y(), n.z(), (pl[3] / norm + n.dot(mean)) / scale);
+  }
+
+  // Subsample for the starts and the consensus stage.
+  std::mt19937 rng(options.seed);
+  Points sample = points;
+  if (sample.size() > options.max_consensus_points && options.max_consensus_points >= kMinSuperquadricFitPoints) {
+    std::vector<std::size_t> idx(points.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    for (std::size_t i = 0; i < options.max_consensus_points; ++i) {
+      std::uniform_int_distribution<std::size_t> pick(i, idx.size() - 1);
+      std::swap(idx[i], idx[pick(rng)]);
+    }
+    sample.resize(options.max_consensus_points);
+    for (std::size_t i = 0; i < sample.size(); ++i) sample[i] = points[idx[i]];
+  }
+
+  // Initial poses.
+  std::vector<Superquadric> starts;
+  if (plane) {
+    const Eigen::Vector3d n = plane->head<3>();
+    // Yaw from the moments of the points projected onto the plane.
+    Points projected(sample.size());
+    for (std::size_t i = 0; i < sample.size(); ++i) projected[i] = sample[i] - n * (n.dot(sample[i]) + (*plane)[3]);
+    const std::vector<double> w = voxelWeights(projected, kVoxelSide);
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (std::size_t i = 0; i < projected.size(); ++i) { m += w[i] * projected[i]; total += w[i]; }
+    m /= total;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < projected.size(); ++i)
+      cov += w[i] * (projected[i] - m) * (projected[i] - m).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    Eigen::Matrix3d R;
+    R.col(2) = n;
+    R.col(0) = (es.eigenvectors().col(2) - es.eigenvectors().col(2).dot(n) * n).normalized();
+    R.col(1) = n.cross(R.col(0));
+    Superquadric s = startFromAxes(sample, R, m);
+    std::vector<double> heights(sample.size());
+    for (std::size_t i = 0; i < sample.size(); ++i) heights[i] = n.dot(sample[i]) + (*plane)[3];
+    const double top = std::max(percentile(heights, 0.98), 0.04);
+    s.size[2] = 0.5 * top;
+    // Centre: in-plane from the percentiles, height a3 above the plane.
+    s.center = s.center - n * (n.dot(s.center) + (*plane)[3]) + n * s.size[2];
+    starts.push_back(s);
+  } else if (!options.reject_outliers) {
+    const Frame f = robustMoments(sample);
+    starts.push_back(startFromAxes(sample, axesWithZ(f.axes, 0), f.mean));
+  } else {
+    const Frame f = robustMoments(sample);
+    for (int k = 0; k < 3; ++k) starts.push_back(startFromAxes(sample, axesWithZ(f.axes, k), f.mean));
+  }
+
+  SuperquadricFit fit;
+  SuperquadricRefinerOptions start_options;
+  start_options.fit_taper = false;
+  start_options.max_iterations = kStartIterations;
+  start_options.function_tolerance = 1e-5;
+  start_options.support_plane = plane;
+  start_options.rest_on_support = options.rest_on_support;
+
+  if (!options.reject_outliers) {
+    // Baseline: plain radial least squares on every point from one start.
+    SuperquadricRefinerOptions ls = start_options;
+    ls.fit_taper = options.fit_taper;
+    ls.max_iterations = 100;
+    ls.function_tolerance = 1e-7;
+    ls.compute_stddev = options.compute_stddev;
+    const auto tf = Clock::now();
+    const SuperquadricRefinement r = SuperquadricRefiner(ls).refine(points, starts.front());
+    fit.timings.final_ms = elapsedMs(tf);
+    fit.model = r.model;
+    fit.stddev = r.stddev;
+    fit.has_stddev = r.has_stddev;
+    fit.starts = 1;
+    fit.threshold = std::numeric_limits<double>::infinity();
+    fit.inliers.resize(points.size());
+    std::iota(fit.inliers.begin(), fit.inliers.end(), 0);
+    fit.rms = r.rms;
+  } else {
+    // Robust starts on the subsample; the best by the Cauchy cost is expanded by its symmetries.
+    start_options.loss = RobustLoss::cauchy;
+    start_options.loss_scale = kStartLossScale;
+    const SuperquadricRefiner start_refiner(start_options);
+    const auto ts = Clock::now();
+    SuperquadricRefinement best;
+    best.final_cost = std::numeric_limits<double>::infinity();
+    auto consider = [&](const Superquadric& s) {
+      SuperquadricRefinement r = start_refiner.refine(sample, s);
+      ++fit.starts;
+      if (r.final_cost < best.final_cost) best = r;
+    };
+    for (const auto& s : starts) consider(s);
+    const Superquadric first_best = best.model;
+    for (const auto& c : symmetricCandidates(first_best, plane.has_value())) consider(c);
+    fit.timings.starts_ms = elapsedMs(ts);
+
+    // Consensus on the residuals, then the final refinement on every inlier of the full cloud.
+    const auto tf = Clock::now();
+    double tau = options.threshold / scale;
+    if (!(tau > 0)) tau = std::max(kSigmaMultiple * robustSigma(residuals(best.model, sample)), kMinThreshold);
+    std::vector<double> r = residuals(best.model, points);
+    Points inlier_points;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (std::abs(r[i]) <= tau) inlier_points.push_back(points[i]);
+    Superquadric model = best.model;
+    if (inlier_points.size() >= static_cast<std::size_t>(superquadricParameterCount(start_options)) + 1) {
+      SuperquadricRefinerOptions final_options = start_options;
+      final_options.fit_taper = options.fit_taper;
+      final_options.loss = RobustLoss::huber;
+      final_options.loss_scale = tau;
+      final_options.max_iterations = 50;
+      final_options.function_tolerance = 1e-7;
+      final_options.compute_stddev = options.compute_stddev;
+      const SuperquadricRefinement fr = SuperquadricRefiner(final_options).refine(inlier_points, model);
+      model = fr.model;
+      fit.stddev = fr.stddev;
+      fit.has_stddev = fr.has_stddev;
+    }
+    fit.timings.final_ms = elapsedMs(tf);
+    fit.model = model;
+    r = residuals(model, points);
+    double sum = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (std::abs(r[i]) <= tau) {
+        fit.inliers.push_back(static_cast<pcl::index_t>(i));
+        sum += r[i] * r[i];
+      } else {
+        fit.outliers.push_back(static_cast<pcl::index_t>(i));
+      }
+    }
+    fit.rms = fit.inliers.empty() ? 0.0 : std::sqrt(sum / fit.inliers.size()) * scale;
+    fit.threshold = tau * scale;
+  }
+
+  // Back to the cloud frame.
+  fit.model = fit.model.scaled(scale);
+  fit.model.center += mean;
+  fit.stddev.size *= scale;
+  fit.stddev.center *= scale;
+  if (!options.reject_outliers) fit.rms *= scale;
+  fit.shape = classifySuperquadric(fit.model);
+  fit.timings.total_ms = elapsedMs(t0);
+  return fit;
+}
+
+}  // namespace pcl_haptic
