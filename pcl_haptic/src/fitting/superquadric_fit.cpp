@@ -25,8 +25,10 @@ double elapsedMs(Clock::time_point since) {
 // ---- tuning, in normalised units (the cloud's RMS radius is 1); see docs/superquadric_fitting.md ----
 /// Cauchy scale of the robust starts: about twice the benchmark's 2 % noise, far below outlier distances.
 constexpr double kStartLossScale = 0.08;
-/// LM iterations per start (they converge in fewer; a bad start is not worth more).
-constexpr int kStartIterations = 25;
+/// LM iterations that decide whether a start is worth refining to convergence.
+constexpr int kProbeIterations = 5;
+/// The probes run on this percentage of the start subsample.
+constexpr std::size_t kProbeFraction = 50;
 /// Automatic threshold = kSigmaMultiple x robust sigma of the residuals, at least kMinThreshold.
 constexpr double kSigmaMultiple = 3.0;
 constexpr double kMinThreshold = 2e-3;
@@ -130,7 +132,9 @@ Eigen::Matrix3d axesWithZ(const Eigen::Matrix3d& pca, int k) {
 /// the escape routes from a local minimum (EMS's "S-step").
 std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool support) {
   std::vector<Superquadric> out;
-  if (!support) {
+  // A re-parameterisation that changes the exponents by less than this describes nearly the same start: skip it.
+  constexpr double kSameShape = 0.15;
+  if (!support && std::abs(sq.epsilon[0] - sq.epsilon[1]) >= kSameShape) {
     // Model x (or y) becomes z: permute the axes cyclically and swap the exponents.
     for (int shift = 1; shift <= 2; ++shift) {
       Superquadric c = sq;
@@ -144,6 +148,7 @@ std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool suppo
     }
   }
   // eps2 <-> 2 - eps2 with a 45 degree twist about z: a square cross-section is a diamond turned by 45 degrees.
+  if (std::abs(sq.epsilon[1] - 1.0) < kSameShape) return out;
   Superquadric d = sq;
   d.epsilon[1] = std::clamp(2.0 - sq.epsilon[1], kMinEpsilon, kMaxEpsilon);
   const double factor = std::pow(2.0, (1.0 - sq.epsilon[1]) / 2.0);
@@ -239,19 +244,22 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     plane = Eigen::Vector4d(n.x(), n.y(), n.z(), (pl[3] / norm + n.dot(mean)) / scale);
   }
 
-  // Subsample for the starts and the consensus stage.
+  // Random subsamples for the starts (shuffled even when small: real contact clouds are ordered in time, and the
+  // probes use the first part of the subsample).
   std::mt19937 rng(options.seed);
-  Points sample = points;
-  if (sample.size() > options.max_consensus_points && options.max_consensus_points >= kMinSuperquadricFitPoints) {
+  const std::size_t n_sample = std::min(points.size(), std::max(options.max_start_points, kMinSuperquadricFitPoints));
+  Points sample(n_sample);
+  {
     std::vector<std::size_t> idx(points.size());
     std::iota(idx.begin(), idx.end(), 0);
-    for (std::size_t i = 0; i < options.max_consensus_points; ++i) {
+    for (std::size_t i = 0; i < n_sample; ++i) {
       std::uniform_int_distribution<std::size_t> pick(i, idx.size() - 1);
       std::swap(idx[i], idx[pick(rng)]);
+      sample[i] = points[idx[i]];
     }
-    sample.resize(options.max_consensus_points);
-    for (std::size_t i = 0; i < sample.size(); ++i) sample[i] = points[idx[i]];
   }
+  const Points probe_sample(sample.begin(),
+                            sample.begin() + std::max(kMinSuperquadricFitPoints, n_sample * kProbeFraction / 100));
 
   // Initial poses.
   std::vector<Superquadric> starts;
@@ -292,7 +300,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
   SuperquadricFit fit;
   SuperquadricRefinerOptions start_options;
   start_options.fit_taper = false;
-  start_options.max_iterations = kStartIterations;
+  start_options.max_iterations = options.start_iterations;
   start_options.function_tolerance = 1e-5;
   start_options.support_plane = plane;
   start_options.rest_on_support = options.rest_on_support;
@@ -321,27 +329,54 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     start_options.loss_scale = kStartLossScale;
     const SuperquadricRefiner start_refiner(start_options);
     const auto ts = Clock::now();
-    SuperquadricRefinement best;
-    best.final_cost = std::numeric_limits<double>::infinity();
-    auto consider = [&](const Superquadric& s) {
-      SuperquadricRefinement r = start_refiner.refine(sample, s);
-      ++fit.starts;
-      if (r.final_cost < best.final_cost) best = r;
+    // Every start is probed with a few iterations; only the most promising is refined to convergence. Then each
+    // symmetric re-parameterisation of it is probed and followed up only if it already beats the converged fit.
+    SuperquadricRefinerOptions probe_options = start_options;
+    probe_options.max_iterations = kProbeIterations;
+    const SuperquadricRefiner probe_refiner(probe_options);
+    // Cauchy cost of a model on a point set, the same for every candidate.
+    auto score = [](const Superquadric& m, const Points& pts) {
+      double sum = 0;
+      for (const auto& p : pts) {
+        const double r = m.signedRadialDistance(p) / kStartLossScale;
+        sum += std::log1p(r * r);
+      }
+      return sum;
     };
-    for (const auto& s : starts) consider(s);
-    const Superquadric first_best = best.model;
-    for (const auto& c : symmetricCandidates(first_best, plane.has_value())) consider(c);
+    auto run = [&](const SuperquadricRefiner& refiner, const Points& pts, const Superquadric& s) {
+      ++fit.starts;
+      const SuperquadricRefinement r = refiner.refine(pts, s);
+      fit.iterations += r.iterations;
+      return r.model;
+    };
+    Superquadric probe_best;
+    double probe_best_score = std::numeric_limits<double>::infinity();
+    for (const auto& s : starts) {
+      const Superquadric m = run(probe_refiner, probe_sample, s);
+      const double sc = score(m, probe_sample);
+      if (sc < probe_best_score) { probe_best_score = sc; probe_best = m; }
+    }
+    Superquadric best = run(start_refiner, sample, probe_best);
+    double best_score = score(best, sample);
+    const double best_probe_score = score(best, probe_sample);
+    for (const auto& c : symmetricCandidates(best, plane.has_value())) {
+      const Superquadric probe = run(probe_refiner, probe_sample, c);
+      if (score(probe, probe_sample) >= best_probe_score) continue;
+      const Superquadric m = run(start_refiner, sample, probe);
+      const double sc = score(m, sample);
+      if (sc < best_score) { best_score = sc; best = m; }
+    }
     fit.timings.starts_ms = elapsedMs(ts);
 
     // Consensus on the residuals, then the final refinement on every inlier of the full cloud.
     const auto tf = Clock::now();
     double tau = options.threshold / scale;
-    if (!(tau > 0)) tau = std::max(kSigmaMultiple * robustSigma(residuals(best.model, sample)), kMinThreshold);
-    std::vector<double> r = residuals(best.model, points);
+    std::vector<double> r = residuals(best, points);
+    if (!(tau > 0)) tau = std::max(kSigmaMultiple * robustSigma(r), kMinThreshold);
     Points inlier_points;
     for (std::size_t i = 0; i < points.size(); ++i)
       if (std::abs(r[i]) <= tau) inlier_points.push_back(points[i]);
-    Superquadric model = best.model;
+    Superquadric model = best;
     if (inlier_points.size() >= static_cast<std::size_t>(superquadricParameterCount(start_options)) + 1) {
       SuperquadricRefinerOptions final_options = start_options;
       final_options.fit_taper = options.fit_taper;
@@ -351,6 +386,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       final_options.function_tolerance = 1e-7;
       final_options.compute_stddev = options.compute_stddev;
       const SuperquadricRefinement fr = SuperquadricRefiner(final_options).refine(inlier_points, model);
+      fit.iterations += fr.iterations;
       model = fr.model;
       fit.stddev = fr.stddev;
       fit.has_stddev = fr.has_stddev;

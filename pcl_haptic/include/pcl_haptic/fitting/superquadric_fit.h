@@ -3,7 +3,7 @@
  * points (cloud frame). See docs/superquadric_fitting.md for the method and the benchmark behind its choices.
  *
  *  1. normalise (centroid, RMS radius) so the fit is scale and frame invariant;
- *  2. initial poses from voxel-weighted, trimmed moments (PCA) of a subsample (at most `max_consensus_points`);
+ *  2. initial poses from voxel-weighted, trimmed moments (PCA) of a subsample (at most `max_start_points`);
  *  3. several starts: each PCA axis as the model's z axis; each start is refined by Levenberg-Marquardt with a
  *     Cauchy loss (robust to outliers), and the best one by a truncated (MSAC) score is expanded by the
  *     superquadric's symmetries (axis permutation with eps swap; eps2 -> 2 - eps2 with a 45 degree twist);
@@ -43,7 +43,8 @@ struct SuperquadricFitterOptions {
   bool rest_on_support = true;          ///< with a support plane: the model stands on it (else: only above it)
   bool reject_outliers = true;          ///< false: plain radial least squares from one start (the baseline)
   bool compute_stddev = true;
-  std::size_t max_consensus_points = 300;  ///< subsample size for the starts and the consensus stage
+  std::size_t max_start_points = 120;   ///< the starts run on a random subsample of at most this many points
+  int start_iterations = 15;            ///< LM iterations per start
   unsigned seed = 1;                    ///< for the subsample
 };
 
@@ -73,7 +74,8 @@ struct SuperquadricFit {
   double rms = 0;         ///< RMS radial distance of the inliers, cloud units
   double threshold = 0;   ///< inlier threshold used, cloud units
   ShapeClass shape = ShapeClass::other;
-  int starts = 0;         ///< LM starts tried
+  int starts = 0;         ///< LM runs from the starts (probes included)
+  int iterations = 0;     ///< LM iterations, all runs together
   SuperquadricFitTimings timings;
 };
 
