@@ -16,8 +16,11 @@ set(PCL_HAPTIC_GEOMETRY_SOURCES
 set(PCL_HAPTIC_FITTING_SOURCES
   src/fitting/superquadric_refiner.cpp
   src/fitting/superquadric_fit.cpp
+  src/fitting/superquadric_fitter.cpp
 )
-set(PCL_HAPTIC_SAC_SOURCES)
+set(PCL_HAPTIC_SAC_SOURCES
+  src/sample_consensus/sac_model_superquadric.cpp
+)
 
 configure_file(include/pcl_haptic/version.h.in ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_haptic)
