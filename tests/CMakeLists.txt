@@ -17,6 +17,8 @@ pcl_haptic_add_test(test_outlier_removal test_outlier_removal.cpp)
 pcl_haptic_add_test(test_superquadric_function test_superquadric_function.cpp)
 pcl_haptic_add_test(test_superquadric_sampling test_superquadric_sampling.cpp)
 pcl_haptic_add_test(test_synthetic_cloud test_synthetic_cloud.cpp)
+pcl_haptic_add_test(test_surface_distance test_surface_distance.cpp)
+pcl_haptic_add_test(test_superquadric_mesh test_superquadric_mesh.cpp)
 
 # End-to-end tests: the real tools on generated data, driven by shell scripts.
 function(pcl_haptic_add_e2e name)
@@ -25,6 +27,7 @@ function(pcl_haptic_add_e2e name)
 endfunction()
 
 pcl_haptic_add_e2e(remove_outliers)
+pcl_haptic_add_e2e(sample_superquadric)
 
 if(PCL_HAPTIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -74,11 +74,11 @@ TEST(SyntheticCloud, SeedRegionKeepsTheRequestedFractionOfTheSurface) {
   for (int trial = 0; trial < 10; ++trial) {
     const Superquadric truth = randomSuperquadric(rng);
     SyntheticCloudOptions o;
-    o.points = 600;
+    o.points = 3000;  // of 5000 drawn: the kept fraction of the area is known to +-0.007 (1 sigma)
     o.view = View::seed_region;
     o.seed_keep_fraction = 0.6;
     const SyntheticCloud c = makeSyntheticCloud(truth, o, rng);
-    ASSERT_EQ(c.points.size(), 600u);
+    ASSERT_EQ(c.points.size(), 3000u);
     ASSERT_TRUE(c.seed_point.allFinite());
     EXPECT_NEAR(truth.insideOutside(c.seed_point), 1.0, 1e-6);
     double radius = 0;
@@ -201,6 +201,22 @@ TEST(SyntheticCloud, RejectsBadOptions) {
   o = {};
   o.bottom_cut_fraction = 1;
   EXPECT_THROW(makeSyntheticCloud(sq, o, rng), std::invalid_argument);
+  o = {};
+  o.view = View::seed_region;
+  o.seed_keep_fraction = 1e-9;  // would need 3e11 samples
+  EXPECT_THROW(makeSyntheticCloud(sq, o, rng), std::invalid_argument);
   sq.epsilon = {3, 1};
   EXPECT_THROW(makeSyntheticCloud(sq, {}, rng), std::invalid_argument);
+}
+
+TEST(SyntheticCloud, ACutThatLeavesNothingFailsInsteadOfRunningForever) {
+  // The top 1e-12 of an octahedron's height holds ~1e-24 of its area: no sample lands there.
+  std::mt19937 rng(9);
+  Superquadric octahedron;
+  octahedron.epsilon = {2, 2};
+  SyntheticCloudOptions o;
+  o.points = 10;
+  o.view = View::bottom_cut;
+  o.bottom_cut_fraction = 1 - 1e-12;
+  EXPECT_THROW(makeSyntheticCloud(octahedron, o, rng), std::runtime_error);
 }
