@@ -1,0 +1,167 @@
+// Superquadric fitting benchmark, EMS protocol (Liu et al., CVPR 2022): success rates, fit times and the scaling of
+// the fit time with the cloud size, as markdown tables (docs/superquadric_fitting.md).
+// Run: build/tests/benchmarks/bench_superquadric [--trials 100] [--seed 1] [--no-scaling]
+//
+// Every trial draws a random superquadric (randomSuperquadric: eps in [0.1, 2], a in [0.5, 2.5], random rotation;
+// upright with a random yaw for the bottom-cut views), a synthetic cloud (makeSyntheticCloud) and scores the fit
+// with chamferScore (symmetric Chamfer distance / largest true semi-axis); success = score < 0.05. Times are per
+// fit on one thread: wall clock and the thread's CPU time (the machine may be shared; CPU time is what one core
+// spends). "baseline" is plain radial least squares: the same refiner on every point from one moment start.
+#include "pcl_haptic/fitting/superquadric_fit.h"
+#include "pcl_haptic/geometry/surface_distance.h"
+#include "pcl_haptic/geometry/synthetic_cloud.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace pcl_haptic;
+
+namespace {
+
+double threadCpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+struct Scenario {
+  const char* name;
+  double noise = 0, outliers = 0;
+  SyntheticCloudOptions::View view = SyntheticCloudOptions::View::full;
+  bool upright = false, use_plane = false;
+};
+
+struct Method {
+  const char* name;
+  bool robust;
+};
+
+struct Row {
+  int success = 0, trials = 0;
+  std::vector<double> wall, cpu, score;
+};
+
+Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int trials, unsigned seed) {
+  Row row;
+  std::mt19937 rng(seed);  // same seed for every method: identical clouds
+  for (int t = 0; t < trials; ++t) {
+    const Superquadric truth = randomSuperquadric(rng, sc.upright);
+    SyntheticCloudOptions so;
+    so.points = n;
+    so.noise_sigma = sc.noise * truth.size.mean();
+    so.outlier_fraction = sc.outliers;
+    so.view = sc.view;
+    const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
+    SuperquadricFitterOptions fo;
+    fo.reject_outliers = method.robust;
+    fo.seed = seed + t;
+    if (sc.use_plane && method.robust) fo.support_plane = cloud.support_plane;
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuMs();
+    double score = 1e9;
+    try {
+      const SuperquadricFit fit = fitSuperquadric(cloud.points, fo);
+      row.cpu.push_back(threadCpuMs() - c0);
+      row.wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+      score = chamferScore(fit.model, truth);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "trial %d (%s): %s\n", t, sc.name, e.what());
+    }
+    row.score.push_back(score);
+    row.success += score < 0.05;
+    ++row.trials;
+  }
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int trials = 100;
+  unsigned seed = 1;
+  bool scaling = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--trials") && i + 1 < argc) trials = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--no-scaling")) scaling = false;
+    else {
+      std::fprintf(stderr, "usage: %s [--trials N (100)] [--seed S (1)] [--no-scaling]\n", argv[0]);
+      return 2;
+    }
+  }
+  using View = SyntheticCloudOptions::View;
+  const Scenario scenarios[] = {
+      {"clean", 0, 0, View::full, false, false},
+      {"2 % noise + 20 % outliers", 0.02, 0.2, View::full, false, false},
+      {"60 % seed region + 2 % noise + 20 % outliers", 0.02, 0.2, View::seed_region, false, false},
+      {"upright, bottom 25 % removed, 2 % noise, support plane", 0.02, 0, View::bottom_cut, true, true},
+      {"upright, bottom 25 % removed, 2 % noise + 20 % outliers, support plane", 0.02, 0.2, View::bottom_cut, true,
+       true},
+      {"upright, bottom 25 % removed, 2 % noise, no plane given", 0.02, 0, View::bottom_cut, true, false},
+  };
+  const Method methods[] = {{"ours", true}, {"baseline: radial LS, 1 start", false}};
+
+  std::printf("## Superquadric fitting, EMS protocol (%d trials per row, seed %u, success = Chamfer score < 0.05)\n\n",
+              trials, seed);
+  std::printf("| scenario | N | method | success %% | median score | median ms (wall) | p90 ms (wall) | median ms "
+              "(CPU) | p90 ms (CPU) |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Scenario& sc : scenarios) {
+    for (std::size_t n : {300, 100}) {
+      for (const Method& m : methods) {
+        if (sc.use_plane && !m.robust) continue;  // the baseline has no plane prior: see the "no plane" row
+        const Row r = runScenario(sc, m, n, trials, seed);
+        std::printf("| %s | %zu | %s | %.1f | %.4f | %.2f | %.2f | %.2f | %.2f |\n", sc.name, n, m.name,
+                    100.0 * r.success / r.trials, quantile(r.score, 0.5), quantile(r.wall, 0.5),
+                    quantile(r.wall, 0.9), quantile(r.cpu, 0.5), quantile(r.cpu, 0.9));
+        std::fflush(stdout);
+      }
+    }
+  }
+
+  if (scaling) {
+    const int reps = 5;
+    std::printf("\n## Fit time vs cloud size (2 %% noise + 20 %% outliers, median of %d clouds, one thread)\n\n", reps);
+    std::printf("| N (surface points) | points incl. outliers | median ms (wall) | median ms (CPU) | CPU us per point | "
+                "success |\n|---|---|---|---|---|---|\n");
+    for (std::size_t n : {300, 1000, 3000, 10000, 30000, 100000}) {
+      std::vector<double> wall, cpu;
+      int ok = 0;
+      std::size_t total = 0;
+      std::mt19937 rng(seed);
+      for (int t = 0; t < reps; ++t) {
+        const Superquadric truth = randomSuperquadric(rng);
+        SyntheticCloudOptions so;
+        so.points = n;
+        so.noise_sigma = 0.02 * truth.size.mean();
+        so.outlier_fraction = 0.2;
+        const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
+        total = cloud.points.size();
+        SuperquadricFitterOptions fo;
+        const auto w0 = std::chrono::steady_clock::now();
+        const double c0 = threadCpuMs();
+        const SuperquadricFit fit = fitSuperquadric(cloud.points, fo);
+        cpu.push_back(threadCpuMs() - c0);
+        wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+        ok += chamferScore(fit.model, truth) < 0.05;
+      }
+      const double cpu_ms = quantile(cpu, 0.5);
+      std::printf("| %zu | %zu | %.2f | %.2f | %.2f | %d/%d |\n", n, total, quantile(wall, 0.5), cpu_ms,
+                  1e3 * cpu_ms / total, ok, reps);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
