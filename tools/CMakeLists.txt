@@ -14,3 +14,4 @@ endfunction()
 
 pcl_haptic_add_tool(pcd_remove_outliers)
 pcl_haptic_add_tool(pcd_sample_superquadric)
+pcl_haptic_add_tool(pcd_fit_superquadric)

@@ -1,0 +1,177 @@
+// pcd_fit_superquadric: robust superquadric fit of a contact cloud (SuperquadricFitter), as JSON; optional surface
+// samples, mesh, and inlier / outlier clouds.
+#include "tool.h"
+
+#include "pcl_haptic/fitting/superquadric_fit.h"
+#include "pcl_haptic/geometry/superquadric_mesh.h"
+#include "pcl_haptic/geometry/superquadric_sampling.h"
+#include "pcl_haptic/io/json_output.h"
+#include "pcl_haptic/io/mesh_output.h"
+#include "pcl_haptic/io/pcd_stream.h"
+
+#include <pcl/common/io.h>
+#include <pcl/point_types.h>
+
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+namespace {
+
+using namespace pcl_haptic;
+
+nlohmann::json modelJson(const SuperquadricFit& fit) {
+  nlohmann::json m;
+  m["a"] = io::toJson(fit.model.size);
+  m["epsilon"] = io::toJson(fit.model.epsilon);
+  m["taper"] = io::toJson(fit.model.taper);
+  m["center"] = io::toJson(fit.model.center);
+  m["rotation"] = io::toJson(fit.model.rotation);
+  m["class"] = toString(fit.shape);
+  return m;
+}
+
+nlohmann::json stddevJson(const SuperquadricFit& fit) {
+  if (!fit.has_stddev) return nullptr;
+  nlohmann::json s;
+  s["a"] = io::toJson(fit.stddev.size);
+  s["epsilon"] = io::toJson(fit.stddev.epsilon);
+  s["taper"] = io::toJson(fit.stddev.taper);
+  s["center"] = io::toJson(fit.stddev.center);
+  s["rotation"] = io::toJson(fit.stddev.rotation);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tools::Tool tool(
+      "pcd_fit_superquadric",
+      "Fit a superquadric (size, shape exponents, taper, pose) to a contact cloud, robust to outliers and partial "
+      "views; prints the model, its standard deviations and the fit quality as one JSON object.\n"
+      "JSON: model.{a, epsilon, taper, center, rotation (3x3 row-major, columns = model axes in the cloud frame), "
+      "class (box, cylinder, sphere, ellipsoid, wedge, other)}, stddev.{a, epsilon, taper, center, rotation "
+      "(radians about the model axes)}, points, non_finite, inliers, outliers, rms (radial, metres), threshold "
+      "(metres), fit_ms (wall time of the fit alone). When a PCD output is '-' (stdout), the JSON goes to stderr "
+      "(or to --json FILE).",
+      "pcd_sample_superquadric --random --seed 3 --noise-rel 0.02 --outliers 0.2 - | pcd_fit_superquadric - "
+      "--mesh fit.vtk");
+  std::string input, surface_path, mesh_path, inliers_path, outliers_path, json_path,
+      encoding_name = "binary_compressed";
+  double threshold = 0;
+  std::vector<double> plane;
+  bool no_taper = false, float_on_plane = false;
+  std::size_t surface_points = 20000;
+  int mesh_resolution = 64;
+  tool.addSeedOption();
+  auto& app = tool.app();
+  app.add_option("INPUT", input, "Input PCD file with x y z (other fields ignored, NaNs skipped), or - for stdin")
+      ->required()
+      ->check(tools::kExistingFileOrStdin);
+  app.add_option("--threshold", threshold,
+                 "Inlier distance (radial, metres); default 0 = automatic: 3 x the robust sigma (1.4826 x median "
+                 "|residual|) of the best start")
+      ->check(CLI::NonNegativeNumber);
+  auto* plane_opt = app.add_option("--support-plane", plane,
+                                   "Table plane a,b,c,d (ax + by + cz + d = 0, normal pointing towards the object): "
+                                   "model z along the normal, yaw-only rotation, the model stands on the plane")
+                        ->delimiter(',')
+                        ->expected(4);
+  app.add_flag("--float", float_on_plane,
+               "With --support-plane: only keep the model above the plane instead of standing on it")
+      ->needs(plane_opt);
+  app.add_flag("--no-taper", no_taper, "Fix the tapering at tx = ty = 0 (11 parameters instead of 13)");
+  app.add_option("--surface", surface_path, "Write points sampled on the fitted closed surface to this PCD (or -)");
+  app.add_option("--surface-points", surface_points, "--surface: number of points (>= 10000)")
+      ->check(CLI::Range(std::size_t{10000}, std::size_t{100000000}));
+  app.add_option("--mesh", mesh_path, "Write the fitted surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply");
+  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge, in [1, 1024]")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--inliers", inliers_path, "Write the inlier points (all input fields) to this PCD (or -)");
+  app.add_option("--outliers", outliers_path, "Write the outlier points (all input fields) to this PCD (or -)");
+  app.add_option("--json", json_path, "Write the JSON result to this file instead of stdout");
+  app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
+      ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
+
+  return tool.run(argc, argv, [&] {
+    const int stdout_outputs = (surface_path == "-") + (inliers_path == "-") + (outliers_path == "-");
+    if (stdout_outputs > 1) throw tools::usageError("--surface/--inliers/--outliers", "only one can be stdout (-)");
+    if (json_path == "-") throw tools::usageError("--json", "needs a file name (stdout is the default)");
+    if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
+      throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
+    SuperquadricFitterOptions options;
+    options.fit_taper = !no_taper;
+    options.threshold = threshold;
+    options.seed = tool.seed();
+    options.rest_on_support = !float_on_plane;
+    if (!plane.empty()) {
+      const Eigen::Vector4d p(plane[0], plane[1], plane[2], plane[3]);
+      if (!p.allFinite() || !(p.head<3>().norm() > 0))
+        throw tools::usageError("--support-plane", "needs a finite, non-zero normal a,b,c");
+      options.support_plane = p;
+    }
+
+    pcl::PCLPointCloud2 blob;
+    io::readPCD(input, blob);
+    const std::string name = input == "-" ? "<stdin>" : input;
+    const std::size_t non_finite = io::removeNonFinitePoints(blob);
+    if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    pcl::fromPCLPointCloud2(blob, cloud);
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(cloud.size());
+    for (const auto& p : cloud) points.emplace_back(p.x, p.y, p.z);
+
+    SuperquadricFit fit;
+    try {
+      fit = fitSuperquadric(points, options);
+    } catch (const FitError& e) {
+      throw std::runtime_error(name + ": " + e.what());
+    }
+
+    nlohmann::json result = io::makeResult(tool.name(), name);
+    result["model"] = modelJson(fit);
+    result["stddev"] = stddevJson(fit);
+    result["points"] = points.size();
+    result["non_finite"] = non_finite;
+    result["inliers"] = fit.inliers.size();
+    result["outliers"] = fit.outliers.size();
+    result["rms"] = fit.rms;
+    result["threshold"] = fit.threshold;
+    result["fit_ms"] = fit.timings.total_ms;
+    result["seed"] = tool.seed();
+    if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
+
+    const auto encoding = io::parseEncoding(encoding_name);
+    if (!surface_path.empty()) {
+      std::mt19937 rng(tool.seed());
+      pcl::PointCloud<pcl::PointXYZ> surface;
+      for (const auto& p : sampleSurface(fit.model, surface_points, rng))
+        surface.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                        static_cast<float>(p.z())));
+      io::writePCD(surface_path, surface, encoding);
+    }
+    if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(fit.model, {mesh_resolution, false}));
+    if (!inliers_path.empty()) {
+      pcl::PCLPointCloud2 part;
+      pcl::copyPointCloud(blob, fit.inliers, part);
+      io::writePCD(inliers_path, part, encoding);
+    }
+    if (!outliers_path.empty()) {
+      pcl::PCLPointCloud2 part;
+      pcl::copyPointCloud(blob, fit.outliers, part);
+      io::writePCD(outliers_path, part, encoding);
+    }
+    if (!json_path.empty())
+      io::writeFileAtomically(json_path, [&](std::ostream& os) { io::writeJson(result, os); });
+    else
+      io::writeJson(result, stdout_outputs > 0 ? std::cerr : std::cout);
+
+    std::ostringstream summary;
+    summary << points.size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()
+            << " m, epsilon = " << fit.model.epsilon.transpose() << ", " << fit.inliers.size() << " inliers, rms "
+            << fit.rms << " m, " << fit.timings.total_ms << " ms";
+    tool.info(summary.str());
+  });
+}
