@@ -32,6 +32,8 @@ constexpr std::size_t kProbeFraction = 50;
 /// Automatic threshold = kSigmaMultiple x robust sigma of the residuals, at least kMinThreshold.
 constexpr double kSigmaMultiple = 3.0;
 constexpr double kMinThreshold = 2e-3;
+/// Rounds of consensus + refinement at most (the inlier set is usually stable after one or two).
+constexpr int kConsensusRounds = 3;
 /// Voxel side for the density weights of the moments.
 constexpr double kVoxelSide = 0.1;
 /// Fraction of points (largest Mahalanobis distance) dropped from the second pass of the moments.
@@ -131,10 +133,10 @@ Eigen::Matrix3d axesWithZ(const Eigen::Matrix3d& pca, int k) {
 /// The symmetric re-parameterisations of a fitted model that describe (nearly) the same surface with other axes:
 /// the escape routes from a local minimum (EMS's "S-step").
 std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool support) {
-  std::vector<Superquadric> out;
   // A re-parameterisation that changes the exponents by less than this describes nearly the same start: skip it.
   constexpr double kSameShape = 0.15;
-  if (!support && std::abs(sq.epsilon[0] - sq.epsilon[1]) >= kSameShape) {
+  std::vector<Superquadric> permuted, out;
+  if (!support) {
     // Model x (or y) becomes z: permute the axes cyclically and swap the exponents.
     for (int shift = 1; shift <= 2; ++shift) {
       Superquadric c = sq;
@@ -144,19 +146,24 @@ std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool suppo
       }
       c.epsilon = Eigen::Vector2d(sq.epsilon[1], sq.epsilon[0]);
       c.taper.setZero();
-      out.push_back(c);
+      permuted.push_back(c);
     }
   }
   // eps2 <-> 2 - eps2 with a 45 degree twist about z: a square cross-section is a diamond turned by 45 degrees.
-  if (std::abs(sq.epsilon[1] - 1.0) < kSameShape) return out;
-  Superquadric d = sq;
-  d.epsilon[1] = std::clamp(2.0 - sq.epsilon[1], kMinEpsilon, kMaxEpsilon);
-  const double factor = std::pow(2.0, (1.0 - sq.epsilon[1]) / 2.0);
-  const double mean_xy = 0.5 * (sq.size[0] + sq.size[1]) * factor;
-  d.size[0] = d.size[1] = mean_xy;
-  d.rotation = sq.rotation * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  d.taper.setZero();
-  out.push_back(d);
+  auto addDual = [&out](const Superquadric& s) {
+    if (std::abs(s.epsilon[1] - 1.0) < kSameShape) return;
+    Superquadric d = s;
+    d.epsilon[1] = std::clamp(2.0 - s.epsilon[1], kMinEpsilon, kMaxEpsilon);
+    const double factor = std::pow(2.0, (1.0 - s.epsilon[1]) / 2.0);
+    d.size[0] = d.size[1] = 0.5 * (s.size[0] + s.size[1]) * factor;
+    d.rotation = s.rotation * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    d.taper.setZero();
+    out.push_back(d);
+  };
+  // With eps1 ~ eps2 a permutation alone is nearly the same surface; combined with the duality it is not.
+  if (std::abs(sq.epsilon[0] - sq.epsilon[1]) >= kSameShape) out = permuted;
+  addDual(sq);
+  for (const auto& c : permuted) addDual(c);  // both symmetries together
   return out;
 }
 
@@ -368,35 +375,52 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     }
     fit.timings.starts_ms = elapsedMs(ts);
 
-    // Consensus on the residuals, then the final refinement on every inlier of the full cloud.
+    // Consensus on the residuals, then the final refinement on every inlier of the full cloud; repeated (at most
+    // kConsensusRounds times) while the refined model changes the inlier set by more than 1 %: a start that is
+    // slightly off must not exclude the points it fits worst for good.
     const auto tf = Clock::now();
-    double tau = options.threshold / scale;
-    std::vector<double> r = residuals(best, points);
-    if (!(tau > 0)) tau = std::max(kSigmaMultiple * robustSigma(r), kMinThreshold);
-    Points inlier_points;
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (std::abs(r[i]) <= tau) inlier_points.push_back(points[i]);
+    const bool auto_threshold = !(options.threshold > 0);
+    auto thresholdFor = [&](const std::vector<double>& res) {
+      return auto_threshold ? std::max(kSigmaMultiple * robustSigma(res), kMinThreshold) : options.threshold / scale;
+    };
     Superquadric model = best;
-    if (inlier_points.size() >= static_cast<std::size_t>(superquadricParameterCount(start_options)) + 1) {
-      SuperquadricRefinerOptions final_options = start_options;
-      final_options.fit_taper = options.fit_taper;
-      final_options.loss = RobustLoss::huber;
+    std::vector<double> r = residuals(model, points);
+    double tau = thresholdFor(r);
+    std::vector<char> inlier(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) inlier[i] = std::abs(r[i]) <= tau;
+    SuperquadricRefinerOptions final_options = start_options;
+    final_options.fit_taper = options.fit_taper;
+    final_options.loss = RobustLoss::huber;
+    final_options.max_iterations = 50;
+    final_options.function_tolerance = 1e-7;
+    final_options.compute_stddev = options.compute_stddev;
+    const std::size_t min_points = static_cast<std::size_t>(superquadricParameterCount(final_options)) + 1;
+    for (int round = 0; round < kConsensusRounds; ++round) {
+      Points inlier_points;
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (inlier[i]) inlier_points.push_back(points[i]);
+      if (inlier_points.size() < min_points) break;
       final_options.loss_scale = tau;
-      final_options.max_iterations = 50;
-      final_options.function_tolerance = 1e-7;
-      final_options.compute_stddev = options.compute_stddev;
       const SuperquadricRefinement fr = SuperquadricRefiner(final_options).refine(inlier_points, model);
       fit.iterations += fr.iterations;
       model = fr.model;
       fit.stddev = fr.stddev;
       fit.has_stddev = fr.has_stddev;
+      r = residuals(model, points);
+      tau = thresholdFor(r);
+      std::size_t changed = 0;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const char now = std::abs(r[i]) <= tau;
+        changed += now != inlier[i];
+        inlier[i] = now;
+      }
+      if (changed <= points.size() / 100) break;
     }
     fit.timings.final_ms = elapsedMs(tf);
     fit.model = model;
-    r = residuals(model, points);
     double sum = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      if (std::abs(r[i]) <= tau) {
+      if (inlier[i]) {
         fit.inliers.push_back(static_cast<pcl::index_t>(i));
         sum += r[i] * r[i];
       } else {
