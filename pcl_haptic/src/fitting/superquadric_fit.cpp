@@ -26,7 +26,7 @@ double elapsedMs(Clock::time_point since) {
 /// Cauchy scale of the robust starts: about twice the benchmark's 2 % noise, far below outlier distances.
 constexpr double kStartLossScale = 0.08;
 /// LM iterations that decide whether a start is worth refining to convergence.
-constexpr int kProbeIterations = 5;
+constexpr int kProbeIterations = 4;
 /// The probes run on this percentage of the start subsample.
 constexpr std::size_t kProbeFraction = 50;
 /// Automatic threshold = kSigmaMultiple x robust sigma of the residuals, at least kMinThreshold.
@@ -34,6 +34,8 @@ constexpr double kSigmaMultiple = 3.0;
 constexpr double kMinThreshold = 2e-3;
 /// Rounds of consensus + refinement at most (the inlier set is usually stable after one or two).
 constexpr int kConsensusRounds = 3;
+/// LM iterations of each final refinement (from a converged start it needs 3-7).
+constexpr int kFinalIterations = 20;
 /// Voxel side for the density weights of the moments.
 constexpr double kVoxelSide = 0.1;
 /// Fraction of points (largest Mahalanobis distance) dropped from the second pass of the moments.
@@ -354,6 +356,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       ++fit.starts;
       const SuperquadricRefinement r = refiner.refine(pts, s);
       fit.iterations += r.iterations;
+      fit.point_iterations += static_cast<long>(pts.size()) * r.iterations;
       return r.model;
     };
     Superquadric probe_best;
@@ -391,8 +394,8 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     SuperquadricRefinerOptions final_options = start_options;
     final_options.fit_taper = options.fit_taper;
     final_options.loss = RobustLoss::huber;
-    final_options.max_iterations = 50;
-    final_options.function_tolerance = 1e-7;
+    final_options.max_iterations = kFinalIterations;
+    final_options.function_tolerance = 1e-5;
     final_options.compute_stddev = options.compute_stddev;
     const std::size_t min_points = static_cast<std::size_t>(superquadricParameterCount(final_options)) + 1;
     for (int round = 0; round < kConsensusRounds; ++round) {
@@ -403,6 +406,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       final_options.loss_scale = tau;
       const SuperquadricRefinement fr = SuperquadricRefiner(final_options).refine(inlier_points, model);
       fit.iterations += fr.iterations;
+      fit.point_iterations += static_cast<long>(inlier_points.size()) * fr.iterations;
       model = fr.model;
       fit.stddev = fr.stddev;
       fit.has_stddev = fr.has_stddev;

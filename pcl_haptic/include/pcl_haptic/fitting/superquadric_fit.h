@@ -44,7 +44,7 @@ struct SuperquadricFitterOptions {
   bool reject_outliers = true;          ///< false: plain radial least squares from one start (the baseline)
   bool compute_stddev = true;
   std::size_t max_start_points = 120;   ///< the starts run on a random subsample of at most this many points
-  int start_iterations = 15;            ///< LM iterations per start
+  int start_iterations = 10;            ///< LM iterations per start
   unsigned seed = 1;                    ///< for the subsample
 };
 
@@ -76,6 +76,7 @@ struct SuperquadricFit {
   ShapeClass shape = ShapeClass::other;
   int starts = 0;         ///< LM runs from the starts (probes included)
   int iterations = 0;     ///< LM iterations, all runs together
+  long point_iterations = 0;  ///< sum over the LM runs of points x iterations: the work, independent of the machine
   SuperquadricFitTimings timings;
 };
 
