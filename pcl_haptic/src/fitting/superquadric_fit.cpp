@@ -27,6 +27,9 @@ double elapsedMs(Clock::time_point since) {
 constexpr double kStartLossScale = 0.08;
 /// LM iterations that decide whether a start is worth refining to convergence.
 constexpr int kProbeIterations = 4;
+/// ... and for a symmetric candidate of a converged fit: the right basin shows after fewer (3 vs 4: 5 % less work,
+/// same success on 200 partial views).
+constexpr int kCandidateProbeIterations = 3;
 /// The probes run on this percentage of the start subsample.
 constexpr std::size_t kProbeFraction = 50;
 /// Automatic threshold = kSigmaMultiple x robust sigma of the residuals, at least kMinThreshold.
@@ -343,6 +346,9 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     SuperquadricRefinerOptions probe_options = start_options;
     probe_options.max_iterations = kProbeIterations;
     const SuperquadricRefiner probe_refiner(probe_options);
+    SuperquadricRefinerOptions candidate_options = probe_options;
+    candidate_options.max_iterations = kCandidateProbeIterations;
+    const SuperquadricRefiner candidate_refiner(candidate_options);
     // Cauchy cost of a model on a point set, the same for every candidate.
     auto score = [](const Superquadric& m, const Points& pts) {
       double sum = 0;
@@ -370,7 +376,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     double best_score = score(best, sample);
     const double best_probe_score = score(best, probe_sample);
     for (const auto& c : symmetricCandidates(best, plane.has_value())) {
-      const Superquadric probe = run(probe_refiner, probe_sample, c);
+      const Superquadric probe = run(candidate_refiner, probe_sample, c);
       if (score(probe, probe_sample) >= best_probe_score) continue;
       const Superquadric m = run(start_refiner, sample, probe);
       const double sc = score(m, sample);

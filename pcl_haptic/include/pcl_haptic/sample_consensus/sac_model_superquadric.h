@@ -58,7 +58,8 @@ class SampleConsensusModelSuperquadric : public pcl::SampleConsensusModel<PointT
   std::size_t countWithinDistance(const Eigen::VectorXf& model_coefficients, const double threshold) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients,
                                  Eigen::VectorXf& optimized_coefficients) const override;
-  /// Projects each inlier onto the surface along the ray from the model's centre (exact without taper).
+  /// Projects each inlier onto the surface along the ray from the model's centre (projectRadially: the foot of the
+  /// radial distance).
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients,
                      PointCloud& projected_points, bool copy_data_fields = true) const override;
   bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& model_coefficients,

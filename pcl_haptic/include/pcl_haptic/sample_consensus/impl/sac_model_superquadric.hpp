@@ -2,6 +2,7 @@
 
 #include "pcl_haptic/fitting/superquadric_fit.h"
 #include "pcl_haptic/fitting/superquadric_refiner.h"
+#include "pcl_haptic/geometry/superquadric_sampling.h"
 #include "pcl_haptic/sample_consensus/sac_model_superquadric.h"
 
 #include <Eigen/Eigenvalues>
@@ -155,11 +156,7 @@ void SampleConsensusModelSuperquadric<PointT>::projectPoints(const pcl::Indices&
   }
   const Superquadric sq = superquadricFromCoefficients(model_coefficients);
   auto project = [&sq](const PointT& in, PointT& out) {
-    const Eigen::Vector3d p(in.x, in.y, in.z);
-    const double f = sq.insideOutside(p);
-    // The surface point on the ray from the centre through p: q F^(-eps1/2).
-    Eigen::Vector3d s = sq.center;
-    if (f > 0 && std::isfinite(f)) s = sq.fromCanonical(sq.toCanonical(p) * std::pow(f, -sq.epsilon[0] / 2));
+    const Eigen::Vector3d s = projectRadially(sq, Eigen::Vector3d(in.x, in.y, in.z));
     out.x = static_cast<float>(s.x());
     out.y = static_cast<float>(s.y());
     out.z = static_cast<float>(s.z());
