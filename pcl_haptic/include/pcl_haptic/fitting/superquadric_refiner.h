@@ -69,7 +69,8 @@ class SuperquadricRefiner {
   SuperquadricRefinerOptions options_;
 };
 
-/// Number of free parameters for the options (13, 11 without taper; 9 / 8 with a support plane).
+/// Number of free parameters for the options: 13 (11 without taper); with a support plane 10 standing on it, 11
+/// floating (8 / 9 without taper).
 int superquadricParameterCount(const SuperquadricRefinerOptions& options);
 
 }  // namespace pcl_haptic
