@@ -15,19 +15,15 @@ namespace pcl_haptic {
 template <typename PointT>
 SampleConsensusModelSuperquadric<PointT>::SampleConsensusModelSuperquadric(const PointCloudConstPtr& cloud,
                                                                            bool random)
-    : Base(random) {
+    : Base(cloud, random) {
   initModel();
-  this->setInputCloud(cloud);
 }
 
 template <typename PointT>
 SampleConsensusModelSuperquadric<PointT>::SampleConsensusModelSuperquadric(const PointCloudConstPtr& cloud,
                                                                            const pcl::Indices& indices, bool random)
-    : Base(random) {
+    : Base(cloud, indices, random) {
   initModel();
-  input_ = cloud;
-  indices_.reset(new pcl::Indices(indices));
-  this->shuffled_indices_ = *indices_;
 }
 
 template <typename PointT>
