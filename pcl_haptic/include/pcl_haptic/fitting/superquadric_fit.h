@@ -1,0 +1,91 @@
+/*
+ * Robust superquadric fitting of a point set: the algorithm behind SuperquadricFitter<PointT>, on plain Eigen
+ * points (cloud frame). See docs/superquadric_fitting.md for the method and the benchmark behind its choices.
+ *
+ *  1. normalise (centroid, RMS radius) so the fit is scale and frame invariant;
+ *  2. initial poses from voxel-weighted, trimmed moments (PCA) of a random subsample (at most `max_start_points`);
+ *  3. several starts: each PCA axis as the model's z axis, each probed by a few Levenberg-Marquardt iterations with
+ *     a Cauchy loss (robust to outliers) on half the subsample; the best is refined to convergence and expanded by
+ *     the superquadric's symmetries (axis permutation with eps swap; eps2 -> 2 - eps2 with a 45 degree twist; both),
+ *     each probed and followed up only if it beats the converged fit (one Cauchy score for all);
+ *  4. consensus on the residuals: inliers are the points within the threshold (given, or automatic:
+ *     3 x 1.4826 x the median absolute residual);
+ *  5. a final refinement (Huber loss at the threshold) on all inliers of the full cloud, with parameter standard
+ *     deviations, repeated while it changes the inlier set by more than 1 % (at most 3 rounds).
+ * With a support plane the model's z axis is the plane normal, the rotation a yaw about it, and the model rests on
+ * the plane (or, rest_on_support = false, is only kept above it).
+ */
+#pragma once
+
+#include "pcl_haptic/fitting/superquadric_refiner.h"
+#include "pcl_haptic/geometry/superquadric.h"
+
+#include <pcl/types.h>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pcl_haptic {
+
+/// A cloud that cannot be fitted (too few points, collinear, coplanar, non-finite); what() says why.
+class FitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SuperquadricFitterOptions {
+  bool fit_taper = true;                ///< false: tx = ty = 0 (11 parameters)
+  double threshold = 0.0;               ///< inlier distance (radial, cloud units); <= 0: automatic from the data
+  std::optional<Eigen::Vector4d> support_plane;  ///< ax + by + cz + d = 0, normal towards the object
+  bool rest_on_support = true;          ///< with a support plane: the model stands on it (else: only above it)
+  bool reject_outliers = true;          ///< false: plain radial least squares from one start (the baseline)
+  bool compute_stddev = true;
+  std::size_t max_start_points = 120;   ///< the starts run on a random subsample of at most this many points
+  int start_iterations = 10;            ///< LM iterations per start
+  unsigned seed = 1;                    ///< for the subsample
+};
+
+/// Plain-word shape classes read off the parameters (see classifySuperquadric).
+enum class ShapeClass { box, cylinder, sphere, ellipsoid, wedge, other };
+std::string toString(ShapeClass shape);
+
+/// The shape class rule (sizes compared relative to the largest; "round" = eps within 0.3 of 1, "flat" = eps <= 0.4):
+///  wedge:     max |taper| >= 0.5;
+///  sphere:    eps1, eps2 round and all sizes within 15 % of each other;
+///  ellipsoid: eps1, eps2 round;
+///  box:       eps1, eps2 flat;
+///  cylinder:  eps1 flat and eps2 round (round cross-section, flat ends) -- or any axis permutation of that;
+///  other:     everything else.
+ShapeClass classifySuperquadric(const Superquadric& sq);
+
+struct SuperquadricFitTimings {
+  double total_ms = 0, starts_ms = 0, final_ms = 0, stddev_ms = 0;
+};
+
+struct SuperquadricFit {
+  Superquadric model;
+  SuperquadricStdDev stddev;
+  bool has_stddev = false;
+  pcl::Indices inliers;   ///< indices into the fitted points
+  pcl::Indices outliers;
+  double rms = 0;         ///< RMS radial distance of the inliers, cloud units
+  double threshold = 0;   ///< inlier threshold used, cloud units
+  ShapeClass shape = ShapeClass::other;
+  int starts = 0;         ///< LM runs from the starts (probes included)
+  int iterations = 0;     ///< LM iterations, all runs together
+  long point_iterations = 0;  ///< sum over the LM runs of points x iterations: the work, independent of the machine
+  SuperquadricFitTimings timings;
+};
+
+/// Fits `points` (cloud frame). Throws FitError for clouds that cannot be fitted, std::invalid_argument for bad
+/// options.
+SuperquadricFit fitSuperquadric(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitterOptions& options);
+
+/// Fewest points a fit accepts.
+constexpr std::size_t kMinSuperquadricFitPoints = 20;
+
+}  // namespace pcl_haptic
