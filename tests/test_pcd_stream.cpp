@@ -14,6 +14,8 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <sys/stat.h>
+#include <thread>
 
 namespace fs = std::filesystem;
 using pcl_haptic::io::InputError;
@@ -311,6 +313,29 @@ TEST(AtomicWrite, FailedWriterLeavesTargetUntouched) {
   std::string content;
   in >> content;
   EXPECT_EQ(content, "previous");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()), 1);  // no temp left
+}
+
+TEST(AtomicWrite, SpecialFilesAreWrittenInPlaceNotReplaced) {
+  // Renaming a temporary file onto /dev/null would turn the device into a regular file (it happened): a FIFO
+  // stands in for it here, with a reader on the other end.
+  TempDir dir;
+  const std::string fifo = (dir.path / "pipe").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] {
+    std::ifstream in(fifo, std::ios::binary);
+    received.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  });
+  pcl_haptic::io::writeFileAtomically(fifo, [](std::ostream& os) { os << "payload"; });
+  struct stat info;
+  const bool still_fifo = ::stat(fifo.c_str(), &info) == 0 && S_ISFIFO(info.st_mode);
+  if (!still_fifo) {
+    reader.detach();  // it waits on the replaced FIFO forever; the process exit ends it
+    FAIL() << "the FIFO was replaced by a regular file";
+  }
+  reader.join();
+  EXPECT_EQ(received, "payload");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()), 1);  // no temp left
 }
 

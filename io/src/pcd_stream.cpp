@@ -15,6 +15,7 @@
 #include <limits>
 #include <new>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace pcl_haptic {
@@ -331,6 +332,13 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
 }
 
 void writeFileAtomicallyByName(const std::string& path, const std::function<void(const std::string&)>& writer) {
+  // Only a regular file (or a new one) can be replaced by a rename: renaming onto /dev/null, a FIFO or
+  // /dev/stdout would replace the device node itself. Those are written in place.
+  struct stat info;
+  if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode)) {
+    writer(path);
+    return;
+  }
   const std::string tmp = temporaryPathNextTo(path);
   try {
     writer(tmp);

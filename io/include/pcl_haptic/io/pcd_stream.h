@@ -84,6 +84,8 @@ void writePCD(const std::string& destination, const pcl::PointCloud<PointT>& clo
 
 /// Writes a file atomically: `writer` fills a temporary file next to `path`, which is then renamed onto `path`.
 /// If `writer` throws or the stream fails, the temporary file is removed and `path` is untouched.
+/// A `path` that exists and is not a regular file (/dev/null, a FIFO, /dev/stdout) is written in place: a rename
+/// would replace the device node itself.
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
 /// Same, for writers that only take a file name (e.g. pcl::io::saveVTKFile): `writer` gets the temporary path.
