@@ -17,6 +17,7 @@ set(PCL_HAPTIC_FITTING_SOURCES
   src/fitting/contour_fit_lines.cpp
   src/fitting/contour_fit_circle.cpp
   src/fitting/contour_fit_polygon.cpp
+  src/fitting/contour_fit_polygon_likelihood.cpp
   src/fitting/contour_fit_grid.cpp
 )
 set(PCL_HAPTIC_SAC_SOURCES)

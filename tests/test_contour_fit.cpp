@@ -184,6 +184,39 @@ TEST(ContourFit, BadInputsThrow) {
   }
 }
 
+// Noise must not bias the side lengths. Assigning each point to its nearest side and fitting each side's line to its
+// points lengthened every side of the paper's triangle by ~0.17 % at 3 mm of in-plane noise (a side claims the
+// neighbour's points near a vertex and loses its own); the mean over many fits exposes it above the per-fit noise.
+TEST(ContourFit, PolygonSideLengthsAreUnbiasedUnderNoise) {
+  double sum = 0;
+  int count = 0;
+  for (std::uint32_t seed = 1; seed <= 30; ++seed) {
+    ContourSampleOptions o;
+    o.shape = ContourShape::triangle;
+    o.points = 1000;
+    o.in_plane_noise = 0.003;
+    o.seed = seed;
+    const ContourSample sample = sampleContour(o);  // identity pose: the shape frame's (x, y) are in-plane
+    Eigen::Matrix2Xd uv(2, sample.cloud.size());
+    for (std::size_t i = 0; i < sample.cloud.size(); ++i) uv.col(i) << sample.cloud[i].x, sample.cloud[i].y;
+    const PolygonContour poly = fitPolygon(uv, 3, withThreshold(0.018));
+    for (int i = 0; i < 3; ++i) {
+      // The true side between the true vertices nearest to the fitted ends of side i.
+      auto nearest = [&](const Eigen::Vector2d& v) {
+        int best = 0;
+        for (int k = 1; k < 3; ++k)
+          if ((sample.truth.vertices[k].head<2>() - v).norm() < (sample.truth.vertices[best].head<2>() - v).norm()) best = k;
+        return sample.truth.vertices[best].head<2>().eval();
+      };
+      const double truth = (nearest(poly.vertices[(i + 1) % 3]) - nearest(poly.vertices[i])).norm();
+      sum += (poly.side_lengths[i] - truth) / truth;
+      ++count;
+    }
+  }
+  // Per fit a side is off by ~0.3 % (1 sigma); the mean of 90 sides by ~0.035 %. Old code: +0.17 %.
+  EXPECT_LT(std::abs(100 * sum / count), 0.08) << "mean signed side-length error, %";
+}
+
 // The whole pipeline on noise-free generated clouds in random poses: plane, then contour, exact against the truth.
 TEST(ContourPipeline, NoiseFreeShapesAreRecoveredExactly) {
   std::mt19937 rng(6);

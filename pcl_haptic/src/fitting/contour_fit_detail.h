@@ -56,6 +56,13 @@ std::vector<double> positionsAlong(const Eigen::Matrix2Xd& points, const pcl::In
                                    const Eigen::Vector2d& b);
 void checkCoverage(double value, double minimum, const std::string& what);
 
+/// Moves the polygon's vertices to the maximum of the likelihood of "points uniform along the perimeter + isotropic
+/// Gaussian noise of `sigma`, over a background as dense as a point `truncation` sigmas off a side" (Ceres, L-BFGS).
+/// Leaves the vertices unchanged when sigma is (nearly) 0, the solver fails or a vertex would move by more than
+/// max_move. Points, sigma and max_move in the same (normalised) units.
+void refinePolygonLikelihood(const Eigen::Matrix2Xd& points, double sigma, double truncation, double max_move,
+                             std::vector<Eigen::Vector2d>& vertices);
+
 // Lines found one after the other; each line explains the points in its band, which later searches no longer
 // count (they still bridge runs, see ContiguousLineModel in contour_fit_lines.cpp).
 class LineSearch {

@@ -135,6 +135,11 @@ PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const Conto
       assignment = std::move(tight_assignment);
     }
   }
+  // The nearest-side assignment is biased near the vertices (a side claims the neighbour's points that noise moved
+  // towards it and loses its own): the legs of the paper's triangle came out 0.4 mm long at 3 mm of noise. The
+  // likelihood of the whole outline has no assignment, so polish the vertices with it, at the noise found above.
+  refinePolygonLikelihood(n.points, robustSigma(n, vertices, assignment), 3.0, n.threshold, vertices);
+  assignment = assignToSides(tight, vertices);
   const std::vector<int>& side_of = assignment.side_of;
   const double residual = assignment.residual;
 
