@@ -23,6 +23,7 @@ set(PCL_HAPTIC_FITTING_SOURCES
   src/fitting/contour_fit_lines.cpp
   src/fitting/contour_fit_circle.cpp
   src/fitting/contour_fit_polygon.cpp
+  src/fitting/contour_fit_polygon_likelihood.cpp
   src/fitting/contour_fit_grid.cpp
   src/fitting/superquadric_refiner.cpp
   src/fitting/superquadric_fit.cpp
