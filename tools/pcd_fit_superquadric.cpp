@@ -22,12 +22,7 @@ namespace {
 using namespace pcl_haptic;
 
 nlohmann::json modelJson(const SuperquadricFit& fit) {
-  nlohmann::json m;
-  m["a"] = io::toJson(fit.model.size);
-  m["epsilon"] = io::toJson(fit.model.epsilon);
-  m["taper"] = io::toJson(fit.model.taper);
-  m["center"] = io::toJson(fit.model.center);
-  m["rotation"] = io::toJson(fit.model.rotation);
+  nlohmann::json m = io::superquadricToJson(fit.model);
   m["class"] = toString(fit.shape);
   return m;
 }

@@ -24,14 +24,6 @@ using View = pcl_haptic::SyntheticCloudOptions::View;
 
 /// The fields pcd_fit_superquadric reports for a fitted model: model.a, .epsilon, .taper, .center, .rotation
 /// (3x3 row-major, columns = model axes in the cloud frame).
-nlohmann::json modelJson(const Superquadric& sq) {
-  using pcl_haptic::io::toJson;
-  return {{"a", toJson(sq.size)},
-          {"epsilon", toJson(sq.epsilon)},
-          {"taper", toJson(sq.taper)},
-          {"center", toJson(sq.center)},
-          {"rotation", toJson(sq.rotation)}};
-}
 
 Eigen::Matrix3d rollPitchYaw(const std::vector<double>& degrees) {
   const double k = M_PI / 180;
@@ -164,7 +156,7 @@ int main(int argc, char** argv) {
     }
 
     nlohmann::json truth = io::makeResult(tool.name(), "(generated)");
-    truth["model"] = modelJson(sq);
+    truth["model"] = io::superquadricToJson(sq);
     truth["support_plane"] = io::toJson(synthetic.support_plane);
     truth["seed"] = tool.seed();
     truth["points"] = cloud.size();

@@ -21,5 +21,13 @@ void writeJson(const nlohmann::json& result, std::ostream& os) {
   os.flush();
 }
 
+nlohmann::json superquadricToJson(const Superquadric& sq) {
+  return {{"a", toJson(sq.size)},
+          {"epsilon", toJson(sq.epsilon)},
+          {"taper", toJson(sq.taper)},
+          {"center", toJson(sq.center)},
+          {"rotation", toJson(sq.rotation)}};
+}
+
 }  // namespace io
 }  // namespace pcl_haptic

@@ -5,6 +5,8 @@
  */
 #pragma once
 
+#include "pcl_haptic/geometry/superquadric.h"
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -39,6 +41,10 @@ nlohmann::json toJson(const Eigen::MatrixBase<Derived>& m) {
   }
   return rows;
 }
+
+/// A superquadric as the tools report it (the same fields for a fit and for a sampler's truth):
+/// {"a", "epsilon", "taper", "center", "rotation" (3x3 row-major, columns = model axes in the cloud frame)}.
+nlohmann::json superquadricToJson(const Superquadric& sq);
 
 }  // namespace io
 }  // namespace pcl_haptic
