@@ -2,8 +2,10 @@
 // the sign tells inside from outside, and the centre does not blow up.
 #include "pcl_haptic/geometry/superquadric.h"
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 using pcl_haptic::Superquadric;
@@ -91,4 +93,30 @@ TEST(SuperquadricFunction, ValidityNamesTheProblem) {
   sq.rotation(0, 0) = -1;
   EXPECT_FALSE(sq.isValid(&why));
   EXPECT_NE(why.find("rotation"), std::string::npos);
+}
+
+// The refiner differentiates the kernel with ceres::Jet: its gradient must match central differences of the double
+// evaluation (the powers are exp(p log u), whose Jet rules must compose to the right derivative).
+TEST(SuperquadricFunction, JetGradientMatchesFiniteDifferences) {
+  using Jet = ceres::Jet<double, 10>;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> size(0.5, 2.5), eps(0.2, 1.9), t(-0.5, 0.5), q(-2, 2);
+  for (int trial = 0; trial < 50; ++trial) {
+    double x[10] = {size(rng), size(rng), size(rng), eps(rng), eps(rng), t(rng), t(rng), q(rng), q(rng), q(rng)};
+    Jet j[10];
+    for (int i = 0; i < 10; ++i) j[i] = Jet(x[i], i);
+    const Jet r = pcl_haptic::superquadric::signedRadialDistance(j, j + 3, j + 5, j + 7);
+    auto value = [](const double* v) { return pcl_haptic::superquadric::signedRadialDistance(v, v + 3, v + 5, v + 7); };
+    EXPECT_NEAR(r.a, value(x), 1e-12);
+    for (int i = 0; i < 10; ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+      double plus[10], minus[10];
+      std::copy(x, x + 10, plus);
+      std::copy(x, x + 10, minus);
+      plus[i] += h;
+      minus[i] -= h;
+      const double fd = (value(plus) - value(minus)) / (2 * h);
+      EXPECT_NEAR(r.v[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "trial " << trial << " parameter " << i;
+    }
+  }
 }
