@@ -27,6 +27,10 @@ find_package(CLI11 2.0 REQUIRED)
 
 if(PCL_HAPTIC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Under ASan, Eigen switches to its own aligned allocator (an offset header), while the distro's PCL, built
+  # without ASan, uses plain malloc: a matrix allocated on one side and freed on the other is "not malloc()-ed".
+  # glibc's malloc is 16-byte aligned on x86-64, so tell our side what PCL's side assumes.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
