@@ -11,16 +11,13 @@
 #include <cmath>
 #include <random>
 
+#include "superquadric_test_support.h"
+
 using namespace pcl_haptic;
 
 namespace {
 
-Superquadric shape(Eigen::Vector3d size, Eigen::Vector2d eps) {
-  Superquadric sq;
-  sq.size = size;
-  sq.epsilon = eps;
-  return sq;
-}
+using pcl_haptic::testing::shape;
 
 /// Mean nearest-neighbour distance of the points, divided by its expectation 0.5 sqrt(area / n) for points
 /// uniform in area (Poisson process): ~1 for uniform samples, well below 1 when points cluster.

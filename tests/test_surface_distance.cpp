@@ -9,16 +9,13 @@
 
 #include <random>
 
+#include "superquadric_test_support.h"
+
 using namespace pcl_haptic;
 
 namespace {
 
-Superquadric shape(Eigen::Vector3d size, Eigen::Vector2d eps) {
-  Superquadric sq;
-  sq.size = size;
-  sq.epsilon = eps;
-  return sq;
-}
+using pcl_haptic::testing::shape;
 
 Eigen::Matrix3d rotZ(double degrees) { return Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 Eigen::Matrix3d rotX(double degrees) { return Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
