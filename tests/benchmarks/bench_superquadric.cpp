@@ -1,6 +1,6 @@
 // Superquadric fitting benchmark, EMS protocol (Liu et al., CVPR 2022): success rates, fit times and the scaling of
 // the fit time with the cloud size, as markdown tables (docs/superquadric_fitting.md).
-// Run: build/tests/benchmarks/bench_superquadric [--trials 100] [--seed 1] [--no-scaling]
+// Run: build/tests/benchmarks/bench_superquadric [--trials 100] [--seed 1] [--no-scaling] [--only TEXT]
 //
 // Every trial draws a random superquadric (randomSuperquadric: eps in [0.1, 2], a in [0.5, 2.5], random rotation;
 // upright with a random yaw for the bottom-cut views), a synthetic cloud (makeSyntheticCloud) and scores the fit
@@ -93,12 +93,14 @@ int main(int argc, char** argv) {
   int trials = 100;
   unsigned seed = 1;
   bool scaling = true;
+  const char* only = nullptr;  // run only the scenarios whose name contains this text
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--trials") && i + 1 < argc) trials = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-scaling")) scaling = false;
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--trials N (100)] [--seed S (1)] [--no-scaling]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--trials N (100)] [--seed S (1)] [--no-scaling] [--only TEXT]\n", argv[0]);
       return 2;
     }
   }
@@ -119,6 +121,7 @@ int main(int argc, char** argv) {
   std::printf("| scenario | N | method | success %% | median score | median ms (wall) | p90 ms (wall) | median ms "
               "(CPU) | p90 ms (CPU) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const Scenario& sc : scenarios) {
+    if (only && !std::strstr(sc.name, only)) continue;
     for (std::size_t n : {300, 100}) {
       for (const Method& m : methods) {
         if (sc.use_plane && !m.robust) continue;  // the baseline has no plane prior: see the "no plane" row
