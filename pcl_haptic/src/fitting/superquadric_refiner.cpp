@@ -1,5 +1,7 @@
 #include "pcl_haptic/fitting/superquadric_refiner.h"
 
+#include "superquadric_costs.h"
+
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
 
@@ -18,111 +20,9 @@ namespace {
 constexpr double kMinNormalisedSize = 1e-3;
 /// ... and below this multiple: a flat patch otherwise lets a size run away.
 constexpr double kMaxNormalisedSize = 50.0;
-
-/*
- * Cost functions. The radial distance in the model's canonical frame is differentiated automatically (ceres::Jet,
- * the shared kernel of superquadric_function.h) with respect to the shape parameters and the canonical point; the
- * rigid part q = R^T (p - c) is chained by hand. That keeps the Jets at 10 (8 without taper) dimensions instead of
- * 14 and evaluates the rotation in doubles: 4x faster than differentiating the whole chain (benchmark). Evaluations
- * without Jacobians use plain doubles.
- */
-
-/// Radial distance at the canonical point `q` and its gradient with respect to a, eps, taper and q.
-template <bool kTaper>
-double kernelWithGradient(const double* a, const double* eps, const double* taper, const double* q, double* d_a,
-                          double* d_eps, double* d_taper, double* d_q) {
-  constexpr int kDim = kTaper ? 10 : 8;
-  using Jet = ceres::Jet<double, kDim>;
-  Jet ja[3], je[2], jt[2], jq[3];
-  int k = 0;
-  for (int i = 0; i < 3; ++i) ja[i] = Jet(a[i], k++);
-  for (int i = 0; i < 2; ++i) je[i] = Jet(eps[i], k++);
-  for (int i = 0; i < 2; ++i) jt[i] = kTaper ? Jet(taper[i], k++) : Jet(taper[i]);
-  for (int i = 0; i < 3; ++i) jq[i] = Jet(q[i], k++);
-  const Jet r = superquadric::signedRadialDistance(ja, je, jt, jq);
-  k = 0;
-  for (int i = 0; i < 3; ++i) d_a[i] = r.v[k++];
-  for (int i = 0; i < 2; ++i) d_eps[i] = r.v[k++];
-  for (int i = 0; i < 2; ++i) d_taper[i] = kTaper ? r.v[k++] : 0.0;
-  for (int i = 0; i < 3; ++i) d_q[i] = r.v[k++];
-  return r.a;
-}
-
-/// Copies the shape part of the gradient into Ceres' Jacobian blocks 0 (size), 1 (eps), 2 (taper).
-void writeShapeJacobians(double** jacobians, const double* d_a, const double* d_eps, const double* d_taper) {
-  if (jacobians[0]) std::copy(d_a, d_a + 3, jacobians[0]);
-  if (jacobians[1]) std::copy(d_eps, d_eps + 2, jacobians[1]);
-  if (jacobians[2]) std::copy(d_taper, d_taper + 2, jacobians[2]);
-}
-
-/// Free pose: blocks size (3), eps (2), taper (2), centre (3), rotation (Eigen quaternion x y z w, 4).
-template <bool kTaper>
-class FreePoseCost final : public ceres::SizedCostFunction<1, 3, 2, 2, 3, 4> {
- public:
-  explicit FreePoseCost(const Eigen::Vector3d& p) : p_(p) {}
-  bool Evaluate(double const* const* x, double* residual, double** jacobians) const override {
-    const Eigen::Map<const Eigen::Quaterniond> quat(x[4]);
-    const Eigen::Matrix3d R = quat.toRotationMatrix();
-    const Eigen::Vector3d d = p_ - Eigen::Map<const Eigen::Vector3d>(x[3]);
-    const Eigen::Vector3d q = R.transpose() * d;
-    if (!jacobians) {
-      residual[0] = superquadric::signedRadialDistance(x[0], x[1], x[2], q.data());
-      return true;
-    }
-    double d_a[3], d_eps[2], d_taper[2];
-    Eigen::Vector3d g;
-    residual[0] = kernelWithGradient<kTaper>(x[0], x[1], x[2], q.data(), d_a, d_eps, d_taper, g.data());
-    writeShapeJacobians(jacobians, d_a, d_eps, d_taper);
-    if (jacobians[3]) Eigen::Map<Eigen::RowVector3d>{jacobians[3]} = -(R * g).transpose();
-    if (jacobians[4]) {
-      // q = R(quat)^T d with R^T d = (w^2 - v.v) d + 2 v (v.d) - 2 w (v x d), v = (x, y, z).
-      const Eigen::Vector3d v = quat.vec();
-      const double w = quat.w();
-      Eigen::Matrix3d cross_d;
-      cross_d << 0, -d.z(), d.y(), d.z(), 0, -d.x(), -d.y(), d.x(), 0;
-      const Eigen::Matrix3d dq_dv = -2 * d * v.transpose() + 2 * v.dot(d) * Eigen::Matrix3d::Identity() +
-                                    2 * v * d.transpose() + 2 * w * cross_d;
-      const Eigen::Vector3d dq_dw = 2 * w * d - 2 * v.cross(d);
-      Eigen::Map<Eigen::RowVector3d>{jacobians[4]} = g.transpose() * dq_dv;
-      jacobians[4][3] = g.dot(dq_dw);
-    }
-    return true;
-  }
-
- private:
-  Eigen::Vector3d p_;
-};
-
-/// Support-plane pose: the point is given in the plane frame (z = height above the plane); blocks size (3), eps (2),
-/// taper (2), in-plane centre uv (2), gap (1: centre height = a3 + gap), yaw about the normal (1).
-template <bool kTaper>
-class SupportPoseCost final : public ceres::SizedCostFunction<1, 3, 2, 2, 2, 1, 1> {
- public:
-  explicit SupportPoseCost(const Eigen::Vector3d& p) : p_(p) {}
-  bool Evaluate(double const* const* x, double* residual, double** jacobians) const override {
-    const double* a = x[0];
-    const double dx = p_.x() - x[3][0], dy = p_.y() - x[3][1], dz = p_.z() - (a[2] + x[4][0]);
-    const double c = std::cos(x[5][0]), s = std::sin(x[5][0]);
-    const double q[3] = {c * dx + s * dy, -s * dx + c * dy, dz};
-    if (!jacobians) {
-      residual[0] = superquadric::signedRadialDistance(x[0], x[1], x[2], q);
-      return true;
-    }
-    double d_a[3], d_eps[2], d_taper[2], g[3];
-    residual[0] = kernelWithGradient<kTaper>(x[0], x[1], x[2], q, d_a, d_eps, d_taper, g);
-    // d r / d centre = -(Rz g); the centre's height is a3 + gap.
-    const double gc_x = c * g[0] - s * g[1], gc_y = s * g[0] + c * g[1], gc_z = g[2];
-    d_a[2] -= gc_z;
-    writeShapeJacobians(jacobians, d_a, d_eps, d_taper);
-    if (jacobians[3]) { jacobians[3][0] = -gc_x; jacobians[3][1] = -gc_y; }
-    if (jacobians[4]) jacobians[4][0] = -gc_z;
-    if (jacobians[5]) jacobians[5][0] = g[0] * q[1] - g[1] * q[0];
-    return true;
-  }
-
- private:
-  Eigen::Vector3d p_;
-};
+/// Points per cost function (see superquadric_costs.h): large enough that Ceres' per-block work is negligible, small
+/// enough that its scratch Jacobian of one block stays small.
+constexpr std::size_t kChunkPoints = 256;
 
 /// An orthonormal frame whose third column is the unit normal n.
 Eigen::Matrix3d planeFrame(const Eigen::Vector3d& n) {
@@ -218,23 +118,30 @@ SuperquadricRefinement SuperquadricRefiner::refine(const std::vector<Eigen::Vect
 
   ceres::Problem::Options problem_options;
   problem_options.disable_all_safety_checks = true;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  // One loss object shared by all residuals; the problem must not delete it once per residual.
+  // The loss is folded into the chunks' residuals (superquadric_costs.h), not handed to Ceres.
   std::unique_ptr<ceres::LossFunction> loss(makeLoss(opt.loss, opt.loss_scale / scale));
   std::vector<Eigen::Vector3d> local(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d pn = (points[i] - mean) / scale;
+    local[i] = support ? Eigen::Vector3d(plane_basis.transpose() * pn + Eigen::Vector3d(0, 0, plane_offset)) : pn;
+  }
+  for (std::size_t begin = 0; begin < local.size(); begin += kChunkPoints) {
+    const int count = static_cast<int>(std::min(kChunkPoints, local.size() - begin));
+    const Eigen::Vector3d* chunk = local.data() + begin;
+    using detail::FreePose;
+    using detail::PointChunkCost;
+    using detail::SupportPose;
     if (support) {
-      local[i] = plane_basis.transpose() * pn + Eigen::Vector3d(0, 0, plane_offset);
-      ceres::CostFunction* cost = opt.fit_taper ? static_cast<ceres::CostFunction*>(new SupportPoseCost<true>(local[i]))
-                                                : new SupportPoseCost<false>(local[i]);
-      problem.AddResidualBlock(cost, loss.get(), x.size, x.eps, x.taper, x.uv, x.gap, x.yaw);
+      ceres::CostFunction* cost =
+          opt.fit_taper ? static_cast<ceres::CostFunction*>(new PointChunkCost<SupportPose, true>(chunk, count, loss.get()))
+                        : new PointChunkCost<SupportPose, false>(chunk, count, loss.get());
+      problem.AddResidualBlock(cost, nullptr, x.size, x.eps, x.taper, x.uv, x.gap, x.yaw);
     } else {
-      local[i] = pn;
-      ceres::CostFunction* cost = opt.fit_taper ? static_cast<ceres::CostFunction*>(new FreePoseCost<true>(pn))
-                                                : new FreePoseCost<false>(pn);
-      problem.AddResidualBlock(cost, loss.get(), x.size, x.eps, x.taper, x.center, x.quat);
+      ceres::CostFunction* cost =
+          opt.fit_taper ? static_cast<ceres::CostFunction*>(new PointChunkCost<FreePose, true>(chunk, count, loss.get()))
+                        : new PointChunkCost<FreePose, false>(chunk, count, loss.get());
+      problem.AddResidualBlock(cost, nullptr, x.size, x.eps, x.taper, x.center, x.quat);
     }
   }
   for (int i = 0; i < 3; ++i) {
@@ -256,10 +163,16 @@ SuperquadricRefinement SuperquadricRefiner::refine(const std::vector<Eigen::Vect
   }
 
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  // 13 parameters in a normalised frame: the normal equations are well conditioned, and cheaper than QR of the
+  // n x 13 Jacobian (8 % of the instructions).
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver_options.max_num_iterations = opt.max_iterations;
   solver_options.function_tolerance = opt.function_tolerance;
   solver_options.num_threads = 1;
+  // Bounded problems get Ceres' projected line search on every step. It pays (partial views: 5 points more success,
+  // 15 % fewer iterations than without it); quadratic interpolation lets it test the step with the cost alone, where
+  // the default cubic one evaluates the Jacobian a second time per iteration (40 % of the fit's time).
+  solver_options.line_search_interpolation_type = ceres::QUADRATIC;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
