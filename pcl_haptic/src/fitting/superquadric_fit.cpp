@@ -25,12 +25,12 @@ double elapsedMs(Clock::time_point since) {
 // ---- tuning, in normalised units (the cloud's RMS radius is 1); see docs/superquadric_fitting.md ----
 /// Cauchy scale of the robust starts: about twice the benchmark's 2 % noise, far below outlier distances.
 constexpr double kStartLossScale = 0.08;
-/// LM iterations that decide whether a start is worth refining to convergence.
-constexpr int kProbeIterations = 4;
-/// ... and for a symmetric candidate of a converged fit: the right basin shows after fewer (3 vs 4: 5 % less work,
-/// same success on 200 partial views).
+/// Relative cost change that ends a start's refinement: a start only has to find its basin, the final refinement
+/// converges (1e-3 instead of 1e-5: 16 % less work, the same success on 600 benchmark clouds).
+constexpr double kStartFunctionTolerance = 1e-3;
+/// LM iterations that decide whether a symmetric candidate of a converged fit is worth refining to convergence.
 constexpr int kCandidateProbeIterations = 3;
-/// The probes run on this percentage of the start subsample.
+/// The candidate probes run on this percentage of the start subsample.
 constexpr std::size_t kProbeFraction = 50;
 /// Automatic threshold = kSigmaMultiple x robust sigma of the residuals, at least kMinThreshold.
 constexpr double kSigmaMultiple = 3.0;
@@ -313,7 +313,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
   SuperquadricRefinerOptions start_options;
   start_options.fit_taper = false;
   start_options.max_iterations = options.start_iterations;
-  start_options.function_tolerance = 1e-5;
+  start_options.function_tolerance = kStartFunctionTolerance;
   start_options.support_plane = plane;
   start_options.rest_on_support = options.rest_on_support;
 
@@ -341,12 +341,10 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     start_options.loss_scale = kStartLossScale;
     const SuperquadricRefiner start_refiner(start_options);
     const auto ts = Clock::now();
-    // Every start is probed with a few iterations; only the most promising is refined to convergence. Then each
-    // symmetric re-parameterisation of it is probed and followed up only if it already beats the converged fit.
-    SuperquadricRefinerOptions probe_options = start_options;
-    probe_options.max_iterations = kProbeIterations;
-    const SuperquadricRefiner probe_refiner(probe_options);
-    SuperquadricRefinerOptions candidate_options = probe_options;
+    // Every start is refined to convergence: a few probing iterations misjudged which of them leads to the right
+    // basin for partial views (4 % of them). Then each symmetric re-parameterisation of the best is probed and
+    // followed up only if it already beats the converged fit.
+    SuperquadricRefinerOptions candidate_options = start_options;
     candidate_options.max_iterations = kCandidateProbeIterations;
     const SuperquadricRefiner candidate_refiner(candidate_options);
     // Cauchy cost of a model on a point set, the same for every candidate.
@@ -365,15 +363,13 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       fit.point_iterations += static_cast<long>(pts.size()) * r.iterations;
       return r.model;
     };
-    Superquadric probe_best;
-    double probe_best_score = std::numeric_limits<double>::infinity();
+    Superquadric best;
+    double best_score = std::numeric_limits<double>::infinity();
     for (const auto& s : starts) {
-      const Superquadric m = run(probe_refiner, probe_sample, s);
-      const double sc = score(m, probe_sample);
-      if (sc < probe_best_score) { probe_best_score = sc; probe_best = m; }
+      const Superquadric m = run(start_refiner, sample, s);
+      const double sc = score(m, sample);
+      if (sc < best_score) { best_score = sc; best = m; }
     }
-    Superquadric best = run(start_refiner, sample, probe_best);
-    double best_score = score(best, sample);
     const double best_probe_score = score(best, probe_sample);
     for (const auto& c : symmetricCandidates(best, plane.has_value())) {
       const Superquadric probe = run(candidate_refiner, probe_sample, c);
