@@ -4,10 +4,10 @@
  *
  *  1. normalise (centroid, RMS radius) so the fit is scale and frame invariant;
  *  2. initial poses from voxel-weighted, trimmed moments (PCA) of a random subsample (at most `max_start_points`);
- *  3. several starts: each PCA axis as the model's z axis, each probed by a few Levenberg-Marquardt iterations with
- *     a Cauchy loss (robust to outliers) on half the subsample; the best is refined to convergence and expanded by
- *     the superquadric's symmetries (axis permutation with eps swap; eps2 -> 2 - eps2 with a 45 degree twist; both),
- *     each probed and followed up only if it beats the converged fit (one Cauchy score for all);
+ *  3. several starts: each PCA axis as the model's z axis, each refined by Levenberg-Marquardt with a Cauchy loss
+ *     (robust to outliers) on the subsample; the best is expanded by the superquadric's symmetries (axis permutation
+ *     with eps swap; eps2 -> 2 - eps2 with a 45 degree twist; both), each probed by a few iterations on half the
+ *     subsample and followed up only if it beats the converged fit (one Cauchy score for all);
  *  4. consensus on the residuals: inliers are the points within the threshold (given, or automatic:
  *     3 x 1.4826 x the median absolute residual);
  *  5. a final refinement (Huber loss at the threshold) on all inliers of the full cloud, with parameter standard
