@@ -342,8 +342,8 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     const SuperquadricRefiner start_refiner(start_options);
     const auto ts = Clock::now();
     // Every start is refined to convergence: a few probing iterations misjudged which of them leads to the right
-    // basin for partial views (4 % of them). Then each symmetric re-parameterisation of the best is probed and
-    // followed up only if it already beats the converged fit.
+    // basin for 1.5 % of the benchmark's partial views. Then each symmetric re-parameterisation of the best is
+    // probed and followed up only if it already beats the converged fit.
     SuperquadricRefinerOptions candidate_options = start_options;
     candidate_options.max_iterations = kCandidateProbeIterations;
     const SuperquadricRefiner candidate_refiner(candidate_options);
