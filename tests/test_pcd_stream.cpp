@@ -299,6 +299,21 @@ TEST(RemoveNonFinite, KeepsOtherFieldsOfSurvivors) {
   EXPECT_TRUE(out.is_dense);
 }
 
+TEST(WriteSubset, WritesThePointsAtTheIndicesWithAllTheirFields) {
+  const auto cloud = randomCloud(10, 2);
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  TempDir dir;
+  const std::string path = (dir.path / "part.pcd").string();
+  pcl_haptic::io::writePCD(path, blob, pcl::Indices{7, 2, 5}, PCDEncoding::binary);
+  pcl::PointCloud<pcl::PointXYZINormal> out;
+  pcl_haptic::io::readPCD(path, out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].intensity, 7.f);  // in the order of the indices
+  EXPECT_EQ(out[1].intensity, 2.f);
+  EXPECT_EQ(out[2].curvature, cloud[5].curvature);
+}
+
 TEST(AtomicWrite, FailedWriterLeavesTargetUntouched) {
   TempDir dir;
   const std::string target = (dir.path / "out.pcd").string();

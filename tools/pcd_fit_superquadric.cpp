@@ -9,7 +9,6 @@
 #include "pcl_haptic/io/mesh_output.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
-#include <pcl/common/io.h>
 #include <pcl/point_types.h>
 
 #include <fstream>
@@ -148,16 +147,8 @@ int main(int argc, char** argv) {
       io::writePCD(surface_path, surface, encoding);
     }
     if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(fit.model, {mesh_resolution, false}));
-    if (!inliers_path.empty()) {
-      pcl::PCLPointCloud2 part;
-      pcl::copyPointCloud(blob, fit.inliers, part);
-      io::writePCD(inliers_path, part, encoding);
-    }
-    if (!outliers_path.empty()) {
-      pcl::PCLPointCloud2 part;
-      pcl::copyPointCloud(blob, fit.outliers, part);
-      io::writePCD(outliers_path, part, encoding);
-    }
+    if (!inliers_path.empty()) io::writePCD(inliers_path, blob, fit.inliers, encoding);
+    if (!outliers_path.empty()) io::writePCD(outliers_path, blob, fit.outliers, encoding);
     if (!json_path.empty())
       io::writeFileAtomically(json_path, [&](std::ostream& os) { io::writeJson(result, os); });
     else

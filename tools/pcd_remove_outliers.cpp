@@ -4,7 +4,6 @@
 #include "pcl_haptic/filters/outlier_removal.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
-#include <pcl/common/io.h>
 
 #include <sstream>
 
@@ -46,14 +45,8 @@ int main(int argc, char** argv) {
     const OutlierSplit split = method == "statistical" ? splitStatisticalOutliers(cloud, k, stddev_mult)
                                                        : splitRadiusOutliers(cloud, radius, min_neighbors);
     const auto encoding = io::parseEncoding(encoding_name);
-    pcl::PCLPointCloud2 kept;
-    pcl::copyPointCloud(cloud, split.kept, kept);
-    io::writePCD(output, kept, encoding);
-    if (!removed_path.empty()) {
-      pcl::PCLPointCloud2 removed;
-      pcl::copyPointCloud(cloud, split.removed, removed);
-      io::writePCD(removed_path, removed, encoding);
-    }
+    io::writePCD(output, cloud, split.kept, encoding);
+    if (!removed_path.empty()) io::writePCD(removed_path, cloud, split.removed, encoding);
     std::ostringstream summary;
     summary << total << " points read, " << split.kept.size() << " kept, " << split.removed.size()
             << " removed as outliers (" << method << "), " << non_finite << " non-finite dropped";

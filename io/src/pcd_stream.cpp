@@ -1,6 +1,7 @@
 #include "pcl_haptic/io/pcd_stream.h"
 
 #include <pcl/PCLPointField.h>
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 
 #include <algorithm>
@@ -319,6 +320,13 @@ void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud, 
     return;
   }
   writeFileAtomically(destination, [&](std::ostream& os) { writePCD(os, cloud, encoding); });
+}
+
+void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices,
+              PCDEncoding encoding) {
+  pcl::PCLPointCloud2 part;
+  pcl::copyPointCloud(cloud, indices, part);
+  writePCD(destination, part, encoding);
 }
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {

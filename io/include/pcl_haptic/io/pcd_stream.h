@@ -11,6 +11,7 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/point_cloud.h>
+#include <pcl/types.h>
 
 #include <cstddef>
 #include <functional>
@@ -72,6 +73,10 @@ void writePCD(std::ostream& os, const pcl::PCLPointCloud2& cloud,
 /// Writes a cloud to `destination`: a path (written to a temporary file, then renamed, so a failure never leaves a
 /// truncated file) or "-" for standard output.
 void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud,
+              PCDEncoding encoding = PCDEncoding::binary_compressed);
+
+/// Writes the points of `cloud` at `indices`, with all their fields (the inliers, outliers, ... of a cloud).
+void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices,
               PCDEncoding encoding = PCDEncoding::binary_compressed);
 
 template <typename PointT>
