@@ -2,7 +2,7 @@
 // samples, mesh, and inlier / outlier clouds.
 #include "tool.h"
 
-#include "pcl_haptic/fitting/superquadric_fit.h"
+#include "pcl_haptic/fitting/superquadric_fitter.h"
 #include "pcl_haptic/geometry/superquadric_mesh.h"
 #include "pcl_haptic/geometry/superquadric_sampling.h"
 #include "pcl_haptic/io/json_output.h"
@@ -111,15 +111,14 @@ int main(int argc, char** argv) {
     const std::string name = input == "-" ? "<stdin>" : input;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    std::vector<Eigen::Vector3d> points;
-    points.reserve(cloud.size());
-    for (const auto& p : cloud) points.emplace_back(p.x, p.y, p.z);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::fromPCLPointCloud2(blob, *cloud);
 
     SuperquadricFit fit;
     try {
-      fit = fitSuperquadric(points, options);
+      SuperquadricFitter<pcl::PointXYZ> fitter(options);
+      fitter.setInputCloud(cloud);
+      fit = fitter.fit();
     } catch (const FitError& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
@@ -127,7 +126,7 @@ int main(int argc, char** argv) {
     nlohmann::json result = io::makeResult(tool.name(), name);
     result["model"] = modelJson(fit);
     result["stddev"] = stddevJson(fit);
-    result["points"] = points.size();
+    result["points"] = cloud->size();
     result["non_finite"] = non_finite;
     result["inliers"] = fit.inliers.size();
     result["outliers"] = fit.outliers.size();
@@ -155,7 +154,7 @@ int main(int argc, char** argv) {
       io::writeJson(result, stdout_outputs > 0 ? std::cerr : std::cout);
 
     std::ostringstream summary;
-    summary << points.size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()
+    summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()
             << " m, epsilon = " << fit.model.epsilon.transpose() << ", " << fit.inliers.size() << " inliers, rms "
             << fit.rms << " m, " << fit.timings.total_ms << " ms";
     tool.info(summary.str());
