@@ -63,7 +63,7 @@ std::string toString(ShapeClass shape);
 ShapeClass classifySuperquadric(const Superquadric& sq);
 
 struct SuperquadricFitTimings {
-  double total_ms = 0, starts_ms = 0, final_ms = 0, stddev_ms = 0;
+  double total_ms = 0, starts_ms = 0, final_ms = 0;  ///< the whole fit; the starts; consensus + final refinement
 };
 
 struct SuperquadricFit {
