@@ -4,6 +4,7 @@ set(PCL_HAPTIC_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/io/src/pcd_stream.cpp
   ${PROJECT_SOURCE_DIR}/io/src/json_output.cpp
   ${PROJECT_SOURCE_DIR}/io/src/mesh_output.cpp
+  ${PROJECT_SOURCE_DIR}/io/src/output_files.cpp
 )
 set(PCL_HAPTIC_FILTER_SOURCES
   src/filters/outlier_removal.cpp

@@ -13,6 +13,7 @@ function(pcl_haptic_add_test name)
 endfunction()
 
 pcl_haptic_add_test(test_pcd_stream test_pcd_stream.cpp)
+pcl_haptic_add_test(test_output_files test_output_files.cpp)
 pcl_haptic_add_test(test_outlier_removal test_outlier_removal.cpp)
 pcl_haptic_add_test(test_superquadric_function test_superquadric_function.cpp)
 pcl_haptic_add_test(test_superquadric_sampling test_superquadric_sampling.cpp)

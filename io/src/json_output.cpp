@@ -1,5 +1,6 @@
 #include "pcl_haptic/io/json_output.h"
 
+#include "pcl_haptic/io/pcd_stream.h"
 #include "pcl_haptic/version.h"
 
 #include <ostream>
@@ -19,6 +20,7 @@ void writeJson(const nlohmann::json& result, std::ostream& os) {
   // NaN/Inf are not JSON: nlohmann writes them as null, which readers handle; never emit a bare NaN.
   os << result.dump(2) << '\n';
   os.flush();
+  if (!os) throw OutputError("cannot write the JSON result");
 }
 
 nlohmann::json superquadricToJson(const Superquadric& sq) {

@@ -1,5 +1,7 @@
 #include "pcl_haptic/io/pcd_stream.h"
 
+#include "pcl_haptic/io/output_files.h"
+
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
@@ -263,23 +265,18 @@ std::size_t removeNonFinitePoints(pcl::PCLPointCloud2& cloud) {
 
 namespace {
 
-std::string temporaryPathNextTo(const std::string& path) {
-  return path + ".tmp." + std::to_string(::getpid());
-}
-
 void writeAscii(std::ostream& os, const pcl::PCLPointCloud2& cloud) {
-  // PCL has no stream writer for ASCII: let PCL write a private temporary file and copy it.
-  char tmpl[] = "/tmp/pcl_haptic_ascii_XXXXXX";
-  const int fd = ::mkstemp(tmpl);
-  if (fd < 0) throw OutputError(std::string("cannot create a temporary file: ") + std::strerror(errno));
-  ::close(fd);
-  const std::string tmp = tmpl;
-  pcl::PCDWriter writer;
-  const int rc = writer.writeASCII(tmp, cloud, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), 8);
-  std::ifstream in(tmp, std::ios::binary);
-  if (rc == 0 && in) os << in.rdbuf();
-  ::unlink(tmp.c_str());
-  if (rc != 0) throw OutputError("PCL could not encode the cloud as ASCII PCD");
+  // PCL has no stream writer for ASCII: PCL's own writer fills an anonymous in-memory file (nothing on disk, even if
+  // the process is killed), which is copied to `os`. One ASCII formatting, PCL's.
+  writeThroughFileName(os, [&](const std::string& path) {
+    pcl::PCDWriter writer;
+    int rc = -1;
+    try {
+      rc = writer.writeASCII(path, cloud, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), 8);
+    } catch (const std::exception&) {  // pcl::IOException when it cannot open the file
+    }
+    if (rc != 0) throw OutputError("PCL could not encode the cloud as ASCII PCD");
+  });
 }
 
 }  // namespace
@@ -313,52 +310,30 @@ void writePCD(std::ostream& os, const pcl::PCLPointCloud2& cloud, PCDEncoding en
 }
 
 void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud, PCDEncoding encoding) {
-  if (isStdStream(destination)) {
-    writePCD(std::cout, cloud, encoding);
-    std::cout.flush();
-    if (!std::cout) throw OutputError("<stdout>: write failed");
-    return;
-  }
   writeFileAtomically(destination, [&](std::ostream& os) { writePCD(os, cloud, encoding); });
+}
+
+void writePCD(std::ostream& os, const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices,
+              PCDEncoding encoding) {
+  pcl::PCLPointCloud2 part;
+  pcl::copyPointCloud(cloud, indices, part);
+  writePCD(os, part, encoding);
 }
 
 void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices,
               PCDEncoding encoding) {
-  pcl::PCLPointCloud2 part;
-  pcl::copyPointCloud(cloud, indices, part);
-  writePCD(destination, part, encoding);
+  writeFileAtomically(destination, [&](std::ostream& os) { writePCD(os, cloud, indices, encoding); });
 }
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
-  writeFileAtomicallyByName(path, [&](const std::string& tmp) {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw OutputError(path + ": cannot create (" + std::strerror(errno) + ")");
-    writer(os);
-    os.close();
-    if (!os) throw OutputError(path + ": write failed (" + std::strerror(errno) + ")");
-  });
+  OutputFiles outputs;
+  const auto output = outputs.add(path, path);
+  outputs.write(output, writer);
+  outputs.commit();
 }
 
 void writeFileAtomicallyByName(const std::string& path, const std::function<void(const std::string&)>& writer) {
-  // Only a regular file (or a new one) can be replaced by a rename: renaming onto /dev/null, a FIFO or
-  // /dev/stdout would replace the device node itself. Those are written in place.
-  struct stat info;
-  if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode)) {
-    writer(path);
-    return;
-  }
-  const std::string tmp = temporaryPathNextTo(path);
-  try {
-    writer(tmp);
-  } catch (...) {
-    std::remove(tmp.c_str());
-    throw;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw OutputError(path + ": cannot write (" + why + ")");
-  }
+  writeFileAtomically(path, [&](std::ostream& os) { writeThroughFileName(os, writer); });
 }
 
 }  // namespace io

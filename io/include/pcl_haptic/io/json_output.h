@@ -22,7 +22,8 @@ constexpr int kJsonSchemaVersion = 1;
 /// The envelope every result starts with: {"tool", "version", "schema", "input", "units": "m"}.
 nlohmann::json makeResult(const std::string& tool, const std::string& input);
 
-/// Writes the object on one pretty-printed block followed by a newline, then flushes.
+/// Writes the object on one pretty-printed block followed by a newline, then flushes; throws OutputError if the
+/// stream failed.
 void writeJson(const nlohmann::json& result, std::ostream& os);
 
 /// Eigen vectors and matrices as JSON arrays (matrices row-major, as nested arrays of rows).

@@ -71,13 +71,24 @@ void writePCD(std::ostream& os, const pcl::PCLPointCloud2& cloud,
               PCDEncoding encoding = PCDEncoding::binary_compressed);
 
 /// Writes a cloud to `destination`: a path (written to a temporary file, then renamed, so a failure never leaves a
-/// truncated file) or "-" for standard output.
+/// truncated file) or "-" for standard output. One output on its own; a tool with several uses io::OutputFiles
+/// (output_files.h), which this is a one-output case of.
 void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud,
               PCDEncoding encoding = PCDEncoding::binary_compressed);
 
 /// Writes the points of `cloud` at `indices`, with all their fields (the inliers, outliers, ... of a cloud).
+void writePCD(std::ostream& os, const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices,
+              PCDEncoding encoding = PCDEncoding::binary_compressed);
 void writePCD(const std::string& destination, const pcl::PCLPointCloud2& cloud, const pcl::Indices& indices,
               PCDEncoding encoding = PCDEncoding::binary_compressed);
+
+template <typename PointT>
+void writePCD(std::ostream& os, const pcl::PointCloud<PointT>& cloud,
+              PCDEncoding encoding = PCDEncoding::binary_compressed) {
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  writePCD(os, blob, encoding);
+}
 
 template <typename PointT>
 void writePCD(const std::string& destination, const pcl::PointCloud<PointT>& cloud,
@@ -87,13 +98,13 @@ void writePCD(const std::string& destination, const pcl::PointCloud<PointT>& clo
   writePCD(destination, blob, encoding);
 }
 
-/// Writes a file atomically: `writer` fills a temporary file next to `path`, which is then renamed onto `path`.
-/// If `writer` throws or the stream fails, the temporary file is removed and `path` is untouched.
-/// A `path` that exists and is not a regular file (/dev/null, a FIFO, /dev/stdout) is written in place: a rename
-/// would replace the device node itself.
+/// Writes a file atomically, as a set of one io::OutputFiles output: `writer` fills a temporary file next to `path`
+/// (symbolic links followed), which is then renamed onto it. If `writer` throws or a write fails, the temporary file is
+/// removed and `path` is untouched. A device or FIFO (/dev/null, a named pipe) is written in place; "-" is stdout.
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
-/// Same, for writers that only take a file name (e.g. pcl::io::saveVTKFile): `writer` gets the temporary path.
+/// Same, for writers that only take a file name (e.g. pcl::io::saveVTKFile): `writer` gets the name of an anonymous
+/// in-memory file (io::writeThroughFileName), so that its write errors are seen, which PCL's writers do not report.
 void writeFileAtomicallyByName(const std::string& path, const std::function<void(const std::string&)>& writer);
 
 /// True for "-", which means standard input or output.
