@@ -46,6 +46,7 @@ pcl_haptic_add_test(test_superquadric_refiner test_superquadric_refiner.cpp)
 pcl_haptic_add_test(test_superquadric_fit test_superquadric_fit.cpp)
 pcl_haptic_add_test(test_superquadric_sac test_superquadric_sac.cpp)
 pcl_haptic_add_e2e(fit_superquadric)
+pcl_haptic_add_e2e(outputs)
 # White-box test of the refiner's private cost functions.
 pcl_haptic_add_test(test_superquadric_costs test_superquadric_costs.cpp)
 target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}/pcl_haptic/src)

@@ -5,6 +5,7 @@
 #include "pcl_haptic/fitting/plane_fit.h"
 #include "pcl_haptic/fitting/plane_fit_clouds.h"
 #include "pcl_haptic/io/json_output.h"
+#include "pcl_haptic/io/output_files.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
 #include <pcl/point_types.h>
@@ -68,8 +69,10 @@ int main(int argc, char** argv) {
   app.add_option("--viewpoint", viewpoint, "The normal points towards this point (x,y,z, metres), e.g. the camera")
       ->delimiter(',')->expected(3);
   app.add_option("--colored", colored_path,
-                 "Write the input with an rgb field (red below the plane, green above, brighter = farther; Fig. 5)");
-  app.add_option("--projected", projected_path, "Write the points projected into the plane, with u, v fields");
+                 "Write the input with an rgb field (red below the plane, green above, brighter = farther; Fig. 5)")
+      ->check(tools::kOutputFileOrStdout);
+  app.add_option("--projected", projected_path, "Write the points projected into the plane, with u, v fields")
+      ->check(tools::kOutputFileOrStdout);
   app.add_option("--contour", contour, "Fit an in-plane contour to the (inlier) points: circle, polygon or grid")
       ->check(CLI::IsMember({"circle", "polygon", "grid"}));
   app.add_option("--sides", sides, "polygon: number of sides")->check(CLI::Range(3, 64));
@@ -83,6 +86,20 @@ int main(int argc, char** argv) {
   return tool.run(argc, argv, [&] {
     if (io::isStdStream(colored_path) || io::isStdStream(projected_path))
       throw tools::usageError("--colored/--projected", "need a file: stdout carries the JSON result");
+    // Options that would silently do nothing are refused (a forgotten --contour is not a silent plane-only run).
+    const auto onlyWith = [&](const char* option, bool applies, const std::string& condition) {
+      if (app.count(option) > 0 && !applies) throw tools::usageError(option, "only applies with " + condition);
+    };
+    onlyWith("--ransac-iterations", ransac > 0, "--ransac DISTANCE > 0");
+    onlyWith("--sides", contour == "polygon", "--contour polygon");
+    onlyWith("--cells", contour == "grid", "--contour grid");
+    onlyWith("--contour-threshold", !contour.empty(), "--contour");
+    onlyWith("--encoding", !colored_path.empty() || !projected_path.empty(), "--colored or --projected");
+    io::OutputFiles outputs;
+    const auto colored_out = outputs.add("--colored", colored_path);
+    const auto projected_out = outputs.add("--projected", projected_path);
+    const auto json_out = outputs.add("the JSON result", "-");
+    outputs.validate();
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
     const std::string name = io::isStdStream(input) ? "<stdin>" : input;
@@ -183,8 +200,9 @@ int main(int argc, char** argv) {
     }
 
     const auto encoding = io::parseEncoding(encoding_name);
-    if (!colored_path.empty()) io::writePCD(colored_path, colorByPlaneDistance(blob, plane), encoding);
-    if (!projected_path.empty()) io::writePCD(projected_path, projectOntoPlane(blob, plane), encoding);
-    io::writeJson(j, std::cout);
+    outputs.write(colored_out, [&](std::ostream& os) { io::writePCD(os, colorByPlaneDistance(blob, plane), encoding); });
+    outputs.write(projected_out, [&](std::ostream& os) { io::writePCD(os, projectOntoPlane(blob, plane), encoding); });
+    outputs.write(json_out, [&](std::ostream& os) { io::writeJson(j, os); });
+    outputs.commit();
   });
 }

@@ -7,6 +7,7 @@
 #include "pcl_haptic/geometry/superquadric_sampling.h"
 #include "pcl_haptic/io/json_output.h"
 #include "pcl_haptic/io/mesh_output.h"
+#include "pcl_haptic/io/output_files.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
 #include <pcl/point_types.h>
@@ -76,15 +77,20 @@ int main(int argc, char** argv) {
                "With --support-plane: only keep the model above the plane instead of standing on it")
       ->needs(plane_opt);
   app.add_flag("--no-taper", no_taper, "Fix the tapering at tx = ty = 0 (11 parameters instead of 13)");
-  app.add_option("--surface", surface_path, "Write points sampled on the fitted closed surface to this PCD (or -)");
+  app.add_option("--surface", surface_path, "Write points sampled on the fitted closed surface to this PCD (or -)")
+      ->check(tools::kOutputFileOrStdout);
   app.add_option("--surface-points", surface_points, "--surface: number of points (>= 10000)")
       ->check(CLI::Range(std::size_t{10000}, std::size_t{100000000}));
-  app.add_option("--mesh", mesh_path, "Write the fitted surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply");
+  app.add_option("--mesh", mesh_path, "Write the fitted surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply")
+      ->check(tools::kOutputFileOrStdout);
   app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge, in [1, 1024]")
       ->check(CLI::Range(1, 1024));
-  app.add_option("--inliers", inliers_path, "Write the inlier points (all input fields) to this PCD (or -)");
-  app.add_option("--outliers", outliers_path, "Write the outlier points (all input fields) to this PCD (or -)");
-  app.add_option("--json", json_path, "Write the JSON result to this file instead of stdout");
+  app.add_option("--inliers", inliers_path, "Write the inlier points (all input fields) to this PCD (or -)")
+      ->check(tools::kOutputFileOrStdout);
+  app.add_option("--outliers", outliers_path, "Write the outlier points (all input fields) to this PCD (or -)")
+      ->check(tools::kOutputFileOrStdout);
+  app.add_option("--json", json_path, "Write the JSON result to this file instead of stdout")
+      ->check(tools::kOutputFileOrStdout);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
 
@@ -94,6 +100,22 @@ int main(int argc, char** argv) {
     if (json_path == "-") throw tools::usageError("--json", "needs a file name (stdout is the default)");
     if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
       throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
+    // Options that would silently do nothing are refused.
+    const auto onlyWith = [&](const char* option, bool applies, const std::string& condition) {
+      if (app.count(option) > 0 && !applies) throw tools::usageError(option, "only applies with " + condition);
+    };
+    onlyWith("--surface-points", !surface_path.empty(), "--surface");
+    onlyWith("--mesh-resolution", !mesh_path.empty(), "--mesh");
+    onlyWith("--encoding", !surface_path.empty() || !inliers_path.empty() || !outliers_path.empty(),
+             "--surface, --inliers or --outliers");
+    io::OutputFiles outputs;
+    const auto surface_out = outputs.add("--surface", surface_path);
+    const auto mesh_out = outputs.add("--mesh", mesh_path);
+    const auto inliers_out = outputs.add("--inliers", inliers_path);
+    const auto outliers_out = outputs.add("--outliers", outliers_path);
+    // Without --json FILE the JSON goes to stdout, or to stderr when a cloud is on stdout.
+    const auto json_out = outputs.add("--json", !json_path.empty() ? json_path : stdout_outputs > 0 ? "" : "-");
+    outputs.validate();
     SuperquadricFitterOptions options;
     options.fit_taper = !no_taper;
     options.threshold = threshold;
@@ -137,21 +159,22 @@ int main(int argc, char** argv) {
     if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
 
     const auto encoding = io::parseEncoding(encoding_name);
-    if (!surface_path.empty()) {
+    outputs.write(surface_out, [&](std::ostream& os) {
       std::mt19937 rng(tool.seed());
       pcl::PointCloud<pcl::PointXYZ> surface;
       for (const auto& p : sampleSurface(fit.model, surface_points, rng))
         surface.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
                                         static_cast<float>(p.z())));
-      io::writePCD(surface_path, surface, encoding);
-    }
-    if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(fit.model, {mesh_resolution, false}));
-    if (!inliers_path.empty()) io::writePCD(inliers_path, blob, fit.inliers, encoding);
-    if (!outliers_path.empty()) io::writePCD(outliers_path, blob, fit.outliers, encoding);
-    if (!json_path.empty())
-      io::writeFileAtomically(json_path, [&](std::ostream& os) { io::writeJson(result, os); });
-    else
-      io::writeJson(result, stdout_outputs > 0 ? std::cerr : std::cout);
+      io::writePCD(os, surface, encoding);
+    });
+    outputs.write(mesh_out, [&](std::ostream& os) {
+      io::writeMesh(os, makeSuperquadricMesh(fit.model, {mesh_resolution, false}), io::meshFormat(mesh_path));
+    });
+    outputs.write(inliers_out, [&](std::ostream& os) { io::writePCD(os, blob, fit.inliers, encoding); });
+    outputs.write(outliers_out, [&](std::ostream& os) { io::writePCD(os, blob, fit.outliers, encoding); });
+    outputs.write(json_out, [&](std::ostream& os) { io::writeJson(result, os); });
+    if (!outputs.requested(json_out)) io::writeJson(result, std::cerr);
+    outputs.commit();
 
     std::ostringstream summary;
     summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()

@@ -3,6 +3,7 @@
 
 #include "pcl_haptic/geometry/contour_sampler.h"
 #include "pcl_haptic/io/json_output.h"
+#include "pcl_haptic/io/output_files.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
 #include <cmath>
@@ -65,8 +66,9 @@ int main(int argc, char** argv) {
   int points = 0;
   auto& app = tool.app();
   tool.addSeedOption();
-  app.add_option("OUTPUT", output, "Output PCD file, or - for stdout");
-  app.add_option("-o,--output", output, "Same as OUTPUT");
+  auto* output_arg = app.add_option("OUTPUT", output, "Output PCD file, or - for stdout")
+                         ->check(tools::kOutputFileOrStdout);
+  app.add_option("-o,--output", output, "Same as OUTPUT")->check(tools::kOutputFileOrStdout)->excludes(output_arg);
   app.add_option("--shape", shape_name, "circle (diameter = size), triangle (base = height = size) or grid")
       ->check(CLI::IsMember({"circle", "triangle", "grid"}));
   app.add_option("--size", o.size, "Edge of the square bounding box, metres")->check(CLI::PositiveNumber);
@@ -87,13 +89,25 @@ int main(int argc, char** argv) {
       ->delimiter(',')->expected(3);
   app.add_option("--angle", angle_deg, "Rotation of the shape about the normal, degrees");
   app.add_flag("--random-pose", random_pose,
-               "Random rotation and a centre in [-0.3,0.3]^2 x [0.3,0.8] m (from --seed); overrides the pose options");
-  app.add_option("--truth", truth_path, "Also write the true shape as JSON to this file");
+               "Random rotation and a centre in [-0.3,0.3]^2 x [0.3,0.8] m (from --seed), instead of --center/--normal/--angle");
+  app.add_option("--truth", truth_path, "Also write the true shape as JSON to this file")
+      ->check(tools::kOutputFileOrStdout);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
 
   return tool.run(argc, argv, [&] {
     o.shape = parseContourShape(shape_name);
+    if (app.count("--cells") > 0 && o.shape != ContourShape::grid)
+      throw tools::usageError("--cells", "only applies to --shape grid");
+    if (random_pose)
+      for (const char* option : {"--center", "--normal", "--angle"})
+        if (app.count(option) > 0) throw tools::usageError(option, "has no effect with --random-pose");
+    io::OutputFiles outputs;
+    const auto cloud_out = outputs.add("OUTPUT", output);
+    const auto truth_out = outputs.add("--truth", truth_path);
+    // The truth goes to stdout as well when stdout carries nothing else.
+    const auto json_out = outputs.add("the JSON result", outputs.anyToStdout() ? "" : "-");
+    outputs.validate();
     o.rows = cells[0];
     o.cols = cells[1];
     o.seed = tool.seed();
@@ -102,11 +116,12 @@ int main(int argc, char** argv) {
     o.pose = random_pose ? randomContourPose(tool.seed() ^ 0x9e3779b9u)
                          : contourPose(toVector(center), toVector(normal), angle_deg * M_PI / 180.0);
     const ContourSample sample = sampleContour(o);
-    io::writePCD(output, sample.cloud, io::parseEncoding(encoding_name));
     const nlohmann::json truth = truthJson(o, sample);
-    if (!truth_path.empty())
-      io::writeFileAtomically(truth_path, [&](std::ostream& os) { io::writeJson(truth, os); });
-    if (!io::isStdStream(output)) io::writeJson(truth, std::cout);
+    const auto encoding = io::parseEncoding(encoding_name);
+    outputs.write(truth_out, [&](std::ostream& os) { io::writeJson(truth, os); });
+    outputs.write(cloud_out, [&](std::ostream& os) { io::writePCD(os, sample.cloud, encoding); });
+    outputs.write(json_out, [&](std::ostream& os) { io::writeJson(truth, os); });
+    outputs.commit();
     std::ostringstream summary;
     summary << sample.cloud.size() << " points of a " << o.size * 1000 << " mm " << shape_name << " ("
             << truth["outliers"].get<int>() << " outliers, noise " << o.plane_noise * 1000 << " mm normal / "

@@ -6,6 +6,7 @@
 #include "pcl_haptic/geometry/synthetic_cloud.h"
 #include "pcl_haptic/io/json_output.h"
 #include "pcl_haptic/io/mesh_output.h"
+#include "pcl_haptic/io/output_files.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
 #include <Eigen/Geometry>
@@ -96,12 +97,14 @@ int main(int argc, char** argv) {
   auto* cut_opt = app.add_option("--cut", cut, "--view bottom-cut: fraction of the height removed, in [0, 1)")
                       ->check(CLI::Range(0.0, 1.0));
   // Outputs.
-  app.add_option("-o,--output", output, "Output PCD file, or - for stdout");
+  app.add_option("-o,--output", output, "Output PCD file, or - for stdout")->check(tools::kOutputFileOrStdout);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
   app.add_option("--truth", truth_path, "Write the true parameters and support plane as JSON to this file "
-                 "(fields model.a, model.epsilon, model.taper, model.center, model.rotation, support_plane)");
-  app.add_option("--mesh", mesh_path, "Write the true surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply");
+                 "(fields model.a, model.epsilon, model.taper, model.center, model.rotation, support_plane)")
+      ->check(tools::kOutputFileOrStdout);
+  app.add_option("--mesh", mesh_path, "Write the true surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply")
+      ->check(tools::kOutputFileOrStdout);
   app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge, in [1, 1024]")
       ->check(CLI::Range(1, 1024));
   app.add_flag("--mesh-half", mesh_half, "--mesh: only the half omega in [-pi, 0] (model y <= 0), for display");
@@ -114,6 +117,15 @@ int main(int argc, char** argv) {
     if (truth_path == "-" && output == "-") throw tools::usageError("--truth", "cannot be stdout when the cloud is");
     if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
       throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
+    for (const char* option : {"--mesh-resolution", "--mesh-half"})
+      if (app.count(option) > 0 && mesh_path.empty()) throw tools::usageError(option, "only applies with --mesh");
+    io::OutputFiles outputs;
+    const auto cloud_out = outputs.add("--output", output);
+    const auto truth_out = outputs.add("--truth", truth_path);
+    const auto mesh_out = outputs.add("--mesh", mesh_path);
+    // The truth goes to stdout as well when stdout carries nothing else.
+    const auto json_out = outputs.add("the JSON result", outputs.anyToStdout() ? "" : "-");
+    outputs.validate();
 
     std::mt19937 rng(tool.seed());
     Superquadric sq;
@@ -173,12 +185,14 @@ int main(int argc, char** argv) {
       truth["cut_height"] = synthetic.cut_height;
     }
 
-    io::writePCD(output, cloud, io::parseEncoding(encoding_name));
-    if (!truth_path.empty() && truth_path != "-") {
-      io::writeFileAtomically(truth_path, [&](std::ostream& os) { io::writeJson(truth, os); });
-    }
-    if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(sq, {mesh_resolution, mesh_half}));
-    if (output != "-") io::writeJson(truth, std::cout);
+    const auto encoding = io::parseEncoding(encoding_name);
+    outputs.write(truth_out, [&](std::ostream& os) { io::writeJson(truth, os); });
+    outputs.write(mesh_out, [&](std::ostream& os) {
+      io::writeMesh(os, makeSuperquadricMesh(sq, {mesh_resolution, mesh_half}), io::meshFormat(mesh_path));
+    });
+    outputs.write(cloud_out, [&](std::ostream& os) { io::writePCD(os, cloud, encoding); });
+    outputs.write(json_out, [&](std::ostream& os) { io::writeJson(truth, os); });
+    outputs.commit();
 
     std::ostringstream summary;
     summary << cloud.size() - outlier_count << " surface points + " << outlier_count << " outliers (view " << view_name

@@ -1,5 +1,6 @@
 #include "tool.h"
 
+#include "pcl_haptic/io/output_files.h"
 #include "pcl_haptic/io/pcd_stream.h"
 #include "pcl_haptic/version.h"
 
@@ -19,6 +20,10 @@ const CLI::Validator kExistingFileOrStdin(
     },
     "FILE|-");
 
+const CLI::Validator kOutputFileOrStdout(
+    [](std::string& value) -> std::string { return value.empty() ? "an output file name must not be empty" : ""; },
+    "FILE|-");
+
 Tool::Tool(std::string name, std::string purpose, std::string example)
     : name_(std::move(name)), app_(std::move(purpose), name_) {
   app_.footer("Example:\n  " + example + "\n\nExit status: 0 success, 1 runtime failure, 2 bad options.");
@@ -33,6 +38,7 @@ void Tool::addSeedOption() {
 }
 
 int Tool::run(int argc, char** argv, const std::function<void()>& body) {
+  io::reserveStandardDescriptors();  // before anything opens a file: a closed stdout must not become an output
   // INFO and DEBUG from PCL go to stdout, which may carry our payload: keep PCL to warnings and errors (stderr).
   pcl::console::setVerbosityLevel(pcl::console::L_WARN);
   try {
@@ -48,11 +54,17 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     return 2;
   }
   if (quiet_) pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  try {
-    body();
-  } catch (const CLI::Error& e) {  // option combinations checked after parsing are usage errors too
+  const auto usage = [&](const std::exception& e) {
     std::cerr << name_ << ": " << e.what() << "\n" << "Run '" << name_ << " --help' for the options.\n";
     return 2;
+  };
+  try {
+    body();
+    io::checkStandardOutput();  // a result that did not reach stdout is a failure, not a success
+  } catch (const CLI::Error& e) {  // option combinations checked after parsing are usage errors too
+    return usage(e);
+  } catch (const io::OutputConflictError& e) {  // two outputs on one file: a contradiction in the options
+    return usage(e);
   } catch (const std::exception& e) {
     std::cerr << name_ << ": error: " << e.what() << "\n";
     return 1;

@@ -59,5 +59,8 @@ inline CLI::ValidationError usageError(const std::string& option, const std::str
 /// Validator for "-" or a path that must exist (for INPUT arguments).
 extern const CLI::Validator kExistingFileOrStdin;
 
+/// Validator for output names: "-" or a non-empty path (whether it can be written is io::OutputFiles' check).
+extern const CLI::Validator kOutputFileOrStdout;
+
 }  // namespace tools
 }  // namespace pcl_haptic
