@@ -42,6 +42,10 @@ for cmd in "$S -q -o s.pcd" "$C -q c.pcd" "$P -q plane.pcd" "$F -q box.pcd"; do
 done
 rm -f s.pcd c.pcd
 only_files
+for tool in $S $C $P $F $R; do
+  expect_status 1 $tool --help > /dev/full
+  expect_status 1 $tool --version > /dev/full
+done
 # A cloud on stdout (all three encodings).
 for enc in ascii binary binary_compressed; do
   expect_status 1 $R -q --encoding $enc box.pcd - > /dev/full
@@ -142,6 +146,8 @@ expect_exit 2 $F box.pcd --inliers - --outliers -
 # The output given twice.
 expect_exit 2 $R box.pcd b.pcd -o c.pcd
 expect_exit 2 $C b.pcd -o c.pcd
+expect_exit 2 $S -o b.pcd -o c.pcd
+expect_exit 2 $R box.pcd --removed b.pcd --removed c.pcd -
 # Empty names.
 expect_exit 2 $R box.pcd --removed ""
 expect_exit 2 $R box.pcd -o ""

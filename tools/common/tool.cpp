@@ -41,14 +41,23 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   io::reserveStandardDescriptors();  // before anything opens a file: a closed stdout must not become an output
   // INFO and DEBUG from PCL go to stdout, which may carry our payload: keep PCL to warnings and errors (stderr).
   pcl::console::setVerbosityLevel(pcl::console::L_WARN);
+  const auto printed = [&](int code) {  // --help and --version are outputs too: checked like the others
+    try {
+      io::checkStandardOutput();
+    } catch (const std::exception& e) {
+      std::cerr << name_ << ": error: " << e.what() << "\n";
+      return 1;
+    }
+    return code;
+  };
   try {
     app_.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app_.exit(e);
+    return printed(app_.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app_.exit(e);
+    return printed(app_.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app_.exit(e);
+    return printed(app_.exit(e));
   } catch (const CLI::ParseError& e) {
     std::cerr << name_ << ": " << e.what() << "\n" << "Run '" << name_ << " --help' for the options.\n";
     return 2;
