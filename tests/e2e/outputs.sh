@@ -113,16 +113,20 @@ rmdir tmp
 expect_contains err "<stdout>: cannot write: broken pipe"
 rm status err
 only_files big.pcd
-# SIGTERM while an output is being written: its temporary and the outputs done before it are removed. A FIFO with no
-# reader holds the tool in the middle of its outputs, after the surface was written to its temporary.
+# SIGTERM or SIGHUP while an output is being written: its temporary and the outputs done before it are removed. A
+# FIFO with no reader holds the tool in the middle of its outputs, after the surface was written to its temporary.
+# (SIGINT is ignored by background jobs of a script, so it cannot be sent here; it takes the same handler.)
 mkfifo fifo.pcd
-$F -q box.pcd --surface s.pcd --inliers fifo.pcd > /dev/null 2>&1 &
-pid=$!
-for _ in $(seq 100); do ls -A | grep -q '^\.s\.pcd\..*\.tmp$' && break; sleep 0.1; done
-ls -A | grep -q '^\.s\.pcd\..*\.tmp$' || fail "no temporary file for s.pcd while the tool waits"
-kill -TERM $pid
-status=0; wait $pid || status=$?
-[ "$status" = 143 ] || fail "SIGTERM: exit status $status, expected 143"
+for sig in TERM:143 HUP:129; do
+  $F -q box.pcd --surface s.pcd --inliers fifo.pcd > /dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 100); do ls -A | grep -q '^\.s\.pcd\..*\.tmp$' && break; sleep 0.1; done
+  ls -A | grep -q '^\.s\.pcd\..*\.tmp$' || fail "no temporary file for s.pcd while the tool waits"
+  kill -"${sig%:*}" $pid
+  status=0; wait $pid || status=$?
+  [ "$status" = "${sig#*:}" ] || fail "SIG${sig%:*}: exit status $status, expected ${sig#*:}"
+  only_files big.pcd fifo.pcd
+done
 rm fifo.pcd
 only_files big.pcd
 rm big.pcd
