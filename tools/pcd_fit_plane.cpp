@@ -200,7 +200,8 @@ int main(int argc, char** argv) {
     }
 
     const auto encoding = io::parseEncoding(encoding_name);
-    outputs.write(colored_out, [&](std::ostream& os) { io::writePCD(os, colorByPlaneDistance(blob, plane), encoding); });
+    outputs.write(colored_out,
+                  [&](std::ostream& os) { io::writePCD(os, colorByPlaneDistance(blob, plane), encoding); });
     outputs.write(projected_out, [&](std::ostream& os) { io::writePCD(os, projectOntoPlane(blob, plane), encoding); });
     outputs.write(json_out, [&](std::ostream& os) { io::writeJson(j, os); });
     outputs.commit();

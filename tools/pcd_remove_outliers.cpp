@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
     if (method == "radius" && !(radius > 0)) throw tools::usageError("--radius", "is required for --method radius");
     // Options that would silently do nothing are refused, so that a typo in --method is not a different filter.
     for (const char* option : {"--radius", "--min-neighbors"})
-      if (app.count(option) > 0 && method != "radius") throw tools::usageError(option, "only applies to --method radius");
+      if (app.count(option) > 0 && method != "radius")
+        throw tools::usageError(option, "only applies to --method radius");
     for (const char* option : {"--mean-k", "--stddev"})
       if (app.count(option) > 0 && method != "statistical")
         throw tools::usageError(option, "only applies to --method statistical");

@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')->expected(3);
   app.add_option("--angle", angle_deg, "Rotation of the shape about the normal, degrees");
   app.add_flag("--random-pose", random_pose,
-               "Random rotation and a centre in [-0.3,0.3]^2 x [0.3,0.8] m (from --seed), instead of --center/--normal/--angle");
+               "Random rotation and a centre in [-0.3,0.3]^2 x [0.3,0.8] m (from --seed), instead of "
+               "--center/--normal/--angle");
   app.add_option("--truth", truth_path, "Also write the true shape as JSON to this file")
       ->check(tools::kOutputFileOrStdout);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")

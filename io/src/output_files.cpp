@@ -25,7 +25,9 @@ namespace {
 
 constexpr const char* kStdoutName = "<stdout>";
 
-[[noreturn]] void fail(const std::string& name, const std::string& problem) { throw OutputError(name + ": " + problem); }
+[[noreturn]] void fail(const std::string& name, const std::string& problem) {
+  throw OutputError(name + ": " + problem);
+}
 
 // --- Temporary files removed on signals ------------------------------------------------------------------------
 //
@@ -309,7 +311,9 @@ void OutputFiles::validate() {
   for (std::size_t i = 0; i < requested.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (identities[i] == identities[j]) {
-        const auto name = [](const Output* o) { return isStdStream(o->path) ? std::string(kStdoutName) : "'" + o->path + "'"; };
+        const auto name = [](const Output* o) {
+          return isStdStream(o->path) ? std::string(kStdoutName) : "'" + o->path + "'";
+        };
         const std::string names = requested[j]->path == requested[i]->path
                                       ? name(requested[i])
                                       : name(requested[j]) + " and " + name(requested[i]) + " are one file";

@@ -108,7 +108,8 @@ status=$(set +e; TMPDIR="$T/w/tmp" $C -q -n 200000 --encoding ascii - | head -c 
 [ "$(ls /tmp | grep -c pcl_haptic || true)" = "$before" ] || fail "temporary files left in /tmp"
 rmdir tmp
 # SIGPIPE ignored (as some parents do): EPIPE is exit 1 with the cause.
-(set +e; trap '' PIPE; $R -q --encoding ascii big.pcd - 2> err | head -c 10 > /dev/null; echo "${PIPESTATUS[0]}" > status)
+(set +e; trap '' PIPE
+ $R -q --encoding ascii big.pcd - 2> err | head -c 10 > /dev/null; echo "${PIPESTATUS[0]}" > status)
 [ "$(cat status)" = 1 ] || fail "EPIPE with SIGPIPE ignored: exit $(cat status), expected 1"
 expect_contains err "<stdout>: cannot write: broken pipe"
 rm status err

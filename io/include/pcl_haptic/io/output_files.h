@@ -81,8 +81,8 @@ class OutputFiles {
   /// Throws OutputError naming the user's path and the cause. Does nothing for an output that was not requested.
   void write(Id id, const Writer& writer);
 
-  /// Writes a held standard output, then renames every temporary file onto its target, with the cleanup signals held off so that a signal never leaves
-  /// some outputs renamed and others not. Every requested output must have been written.
+  /// Writes a held standard output, then renames every temporary file onto its target, with the cleanup signals held
+  /// off so that a signal never leaves some outputs renamed and others not. Every requested output must have been written.
   void commit();
 
  private:
