@@ -28,6 +28,7 @@ set(PCL_HAPTIC_FITTING_SOURCES
   src/fitting/superquadric_refiner.cpp
   src/fitting/superquadric_fit.cpp
   src/fitting/superquadric_fitter.cpp
+  src/fitting/fit_quality.cpp
 )
 set(PCL_HAPTIC_SAC_SOURCES
   src/sample_consensus/sac_model_superquadric.cpp

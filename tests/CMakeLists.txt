@@ -23,6 +23,7 @@ pcl_haptic_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
 pcl_haptic_add_test(test_plane_fit test_plane_fit.cpp)
 pcl_haptic_add_test(test_contour_fit test_contour_fit.cpp)
 pcl_haptic_add_test(test_contour_sampler test_contour_sampler.cpp)
+pcl_haptic_add_test(test_fit_quality test_fit_quality.cpp)
 
 # End-to-end tests: the real tools on generated data, driven by shell scripts.
 function(pcl_haptic_add_e2e name)
@@ -33,6 +34,7 @@ endfunction()
 pcl_haptic_add_e2e(remove_outliers)
 pcl_haptic_add_e2e(sample_superquadric)
 pcl_haptic_add_e2e(fit_plane)
+pcl_haptic_add_e2e(fit_plane_quality)
 
 if(PCL_HAPTIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
@@ -45,6 +47,7 @@ pcl_haptic_add_test(test_superquadric_refiner test_superquadric_refiner.cpp)
 pcl_haptic_add_test(test_superquadric_fit test_superquadric_fit.cpp)
 pcl_haptic_add_test(test_superquadric_sac test_superquadric_sac.cpp)
 pcl_haptic_add_e2e(fit_superquadric)
+pcl_haptic_add_e2e(fit_superquadric_quality)
 # White-box test of the refiner's private cost functions.
 pcl_haptic_add_test(test_superquadric_costs test_superquadric_costs.cpp)
 target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}/pcl_haptic/src)

@@ -1,4 +1,5 @@
 // pcd_fit_plane: the paper's PCA plane and sigma, optionally robust (RANSAC), Fig. 5 colouring, in-plane contours.
+#include "fit_quality_report.h"
 #include "tool.h"
 
 #include "pcl_haptic/fitting/contour_fit.h"
@@ -127,6 +128,11 @@ int main(int argc, char** argv) {
               " inliers: sigma " + mm(plane.sigma) + " mm, distances " + mm(plane.min_distance) + " .. " +
               mm(plane.max_distance) + " mm, flatness " + std::to_string(plane.flatness));
 
+    FitQuality quality = assessPlaneFit(plane);
+    // The contour's verdict joins the plane's: one "quality" for everything the run reports.
+    auto addContourQuality = [&](const FitQuality& q) {
+      for (const auto& reason : q.reasons) quality.fail(reason);
+    };
     if (!contour.empty()) {
       ContourFitOptions options;
       options.threshold = contour_threshold > 0 ? contour_threshold : defaultContourThreshold(plane);
@@ -135,6 +141,7 @@ int main(int argc, char** argv) {
       try {
         if (contour == "circle") {
           const CircleContour circle = fitCircle(uv, options);
+          addContourQuality(assessContourFit(circle, static_cast<std::size_t>(uv.cols()), options.threshold));
           c["center"] = io::toJson(plane.fromPlane(circle.center));
           c["center_uv"] = io::toJson(circle.center);
           c["radius"] = circle.radius;
@@ -145,6 +152,7 @@ int main(int argc, char** argv) {
                     std::to_string(circle.inliers.size()) + " inliers");
         } else if (contour == "polygon") {
           const PolygonContour polygon = fitPolygon(uv, sides, options);
+          addContourQuality(assessContourFit(polygon, static_cast<std::size_t>(uv.cols()), options.threshold));
           c["sides"] = sides;
           c["vertices"] = points3d(polygon.vertices, plane);
           c["vertices_uv"] = points2d(polygon.vertices);
@@ -159,6 +167,7 @@ int main(int argc, char** argv) {
                     " deg, RMS " + mm(polygon.rms) + " mm");
         } else {
           const GridContour grid = fitGrid(uv, cells[0], cells[1], options);
+          addContourQuality(assessContourFit(grid, static_cast<std::size_t>(uv.cols()), options.threshold));
           const std::vector<Eigen::Vector2d> corners(grid.corners.begin(), grid.corners.end());
           const Eigen::Vector3d origin = plane.fromPlane(Eigen::Vector2d::Zero());
           c["cells"] = {grid.rows, grid.cols};
@@ -181,6 +190,7 @@ int main(int argc, char** argv) {
       }
       j["contour"] = c;
     }
+    j["quality"] = tools::reportQuality(tool, quality);
 
     const auto encoding = io::parseEncoding(encoding_name);
     if (!colored_path.empty()) io::writePCD(colored_path, colorByPlaneDistance(blob, plane), encoding);

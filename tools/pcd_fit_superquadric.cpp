@@ -1,5 +1,6 @@
 // pcd_fit_superquadric: robust superquadric fit of a contact cloud (SuperquadricFitter), as JSON; optional surface
 // samples, mesh, and inlier / outlier clouds.
+#include "fit_quality_report.h"
 #include "tool.h"
 
 #include "pcl_haptic/fitting/superquadric_fitter.h"
@@ -13,6 +14,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -47,7 +49,8 @@ int main(int argc, char** argv) {
       "JSON: model.{a, epsilon, taper, center, rotation (3x3 row-major, columns = model axes in the cloud frame), "
       "class (box, cylinder, sphere, ellipsoid, wedge, other)}, stddev.{a, epsilon, taper, center, rotation "
       "(radians about the model axes)}, points, non_finite, inliers, outliers, rms (radial, metres), threshold "
-      "(metres), fit_ms (wall time of the fit alone). When a PCD output is '-' (stdout), the JSON goes to stderr "
+      "(metres), fit_ms (wall time of the fit alone), quality.{ok, reasons} (whether the fit can be trusted; each "
+      "reason is also a warning on stderr). When a PCD output is '-' (stdout), the JSON goes to stderr "
       "(or to --json FILE).",
       "pcd_sample_superquadric --random --seed 3 --noise-rel 0.02 --outliers 0.2 - | pcd_fit_superquadric - "
       "--mesh fit.vtk");
@@ -109,6 +112,9 @@ int main(int argc, char** argv) {
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
     const std::string name = input == "-" ? "<stdin>" : input;
+    // An organised cloud (HEIGHT > 1) is a range image in its sensor's frame: the sensor is at the origin.
+    const std::optional<Eigen::Vector3d> sensor =
+        blob.height > 1 ? std::optional<Eigen::Vector3d>(Eigen::Vector3d::Zero()) : std::nullopt;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
@@ -135,6 +141,7 @@ int main(int argc, char** argv) {
     result["fit_ms"] = fit.timings.total_ms;
     result["seed"] = tool.seed();
     if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
+    result["quality"] = tools::reportQuality(tool, assessSuperquadricFit(*cloud, fit, options.support_plane, sensor));
 
     const auto encoding = io::parseEncoding(encoding_name);
     if (!surface_path.empty()) {

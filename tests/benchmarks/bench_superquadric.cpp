@@ -1,12 +1,15 @@
 // Superquadric fitting benchmark, EMS protocol (Liu et al., CVPR 2022): success rates, fit times and the scaling of
 // the fit time with the cloud size, as markdown tables (docs/superquadric_fitting.md).
-// Run: build/tests/benchmarks/bench_superquadric [--trials 100] [--seed 1] [--no-scaling] [--only TEXT]
+// Run: build/tests/benchmarks/bench_superquadric [--trials 100] [--seed 1] [--no-scaling] [--only TEXT] [--quality]
 //
 // Every trial draws a random superquadric (randomSuperquadric: eps in [0.1, 2], a in [0.5, 2.5], random rotation;
 // upright with a random yaw for the bottom-cut views), a synthetic cloud (makeSyntheticCloud) and scores the fit
 // with chamferScore (symmetric Chamfer distance / largest true semi-axis); success = score < 0.05. Times are per
 // fit on one thread: wall clock and the thread's CPU time (the machine may be shared; CPU time is what one core
 // spends). "baseline" is plain radial least squares: the same refiner on every point from one moment start.
+// --quality adds a table of the fit-quality verdict (assessSuperquadricFit, outside the timings) over the successful
+// fits (false alarms) and the failed ones (detections), and the worst measure of each criterion over the successes.
+#include "pcl_haptic/fitting/fit_quality.h"
 #include "pcl_haptic/fitting/superquadric_fit.h"
 #include "pcl_haptic/geometry/surface_distance.h"
 #include "pcl_haptic/geometry/synthetic_cloud.h"
@@ -17,6 +20,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -49,9 +53,50 @@ struct Method {
   bool robust;
 };
 
+/// The quality verdict over a row: false alarms among the successes, detections among the failures, and the worst
+/// value of each criterion over the successes (what the limits in fit_quality.h are calibrated against).
+struct QualityTally {
+  int false_alarms = 0, successes = 0, detected = 0, failures = 0;
+  double min_inlier_fraction = 1, max_rms = 0, max_threshold = 0, max_inside = 0, max_model_to_data = 0,
+         max_gap_ratio = 0, max_below = 0;
+  std::vector<std::string> missed;  ///< measures of undetected failures
+
+  void add(const std::vector<Eigen::Vector3d>& points, const SuperquadricFit& fit,
+           const std::optional<Eigen::Vector4d>& plane, bool success, double score) {
+    const FitQuality q = assessSuperquadricFit(points, fit, plane);
+    const SuperquadricFitMeasures m = measureSuperquadricFit(points, fit, plane);
+    if (!success) {
+      ++failures;
+      detected += !q.ok;
+      if (q.ok) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "score %.3f inl %.2f rms %.3f thr %.3f inside %.2f m/d %.2f gap %.2f", score,
+                      m.inlier_fraction, m.relative_rms, m.relative_threshold, m.inside_fraction,
+                      m.model_half_extent / m.data_half_extent,
+                      m.has_support_plane ? m.support_gap / m.support_span : 0.0);
+        missed.push_back(buf);
+      }
+      return;
+    }
+    ++successes;
+    false_alarms += !q.ok;
+    for (const auto& r : q.reasons) std::fprintf(stderr, "false alarm (score %.4f): %s\n", score, r.c_str());
+    min_inlier_fraction = std::min(min_inlier_fraction, m.inlier_fraction);
+    max_rms = std::max(max_rms, m.relative_rms);
+    max_threshold = std::max(max_threshold, m.relative_threshold);
+    max_inside = std::max(max_inside, m.inside_fraction);
+    max_model_to_data = std::max(max_model_to_data, m.model_half_extent / m.data_half_extent);
+    if (m.has_support_plane) {
+      max_gap_ratio = std::max(max_gap_ratio, m.support_gap / m.support_span);
+      max_below = std::max(max_below, m.below_plane_fraction);
+    }
+  }
+};
+
 struct Row {
   int success = 0, trials = 0;
   std::vector<double> wall, cpu, score;
+  QualityTally quality;
 };
 
 Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int trials, unsigned seed) {
@@ -77,6 +122,7 @@ Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int tri
       row.cpu.push_back(threadCpuMs() - c0);
       row.wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
       score = chamferScore(fit.model, truth);
+      row.quality.add(cloud.points, fit, fo.support_plane, score < 0.05, score);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "trial %d (%s): %s\n", t, sc.name, e.what());
     }
@@ -87,6 +133,18 @@ Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int tri
   return row;
 }
 
+std::string qualityRow(const Scenario& sc, std::size_t n, const Method& m, const QualityTally& q) {
+  for (const auto& line : q.missed) std::fprintf(stderr, "missed failure (%s, %zu, %s): %s\n", sc.name, n, m.name,
+                                                 line.c_str());
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "| %s | %zu | %s | %d / %d | %d / %d | %.3f | %.3f | %.3f | %.3f | %.2f | %s | %s |\n",
+                sc.name, n, m.name, q.false_alarms, q.successes, q.detected, q.failures, q.min_inlier_fraction,
+                q.max_rms, q.max_threshold, q.max_inside, q.max_model_to_data,
+                sc.use_plane && m.robust ? std::to_string(q.max_gap_ratio).substr(0, 5).c_str() : "–",
+                sc.use_plane && m.robust ? std::to_string(q.max_below).substr(0, 5).c_str() : "–");
+  return buf;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,13 +152,15 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   bool scaling = true;
   const char* only = nullptr;  // run only the scenarios whose name contains this text
+  bool quality = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--trials") && i + 1 < argc) trials = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-scaling")) scaling = false;
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--quality")) quality = true;
     else {
-      std::fprintf(stderr, "usage: %s [--trials N (100)] [--seed S (1)] [--no-scaling] [--only TEXT]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--trials N (100)] [--seed S (1)] [--no-scaling] [--only TEXT] [--quality]\n", argv[0]);
       return 2;
     }
   }
@@ -120,18 +180,29 @@ int main(int argc, char** argv) {
               trials, seed);
   std::printf("| scenario | N | method | success %% | median score | median ms (wall) | p90 ms (wall) | median ms "
               "(CPU) | p90 ms (CPU) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<std::string> quality_rows;
   for (const Scenario& sc : scenarios) {
     if (only && !std::strstr(sc.name, only)) continue;
     for (std::size_t n : {300, 100}) {
       for (const Method& m : methods) {
         if (sc.use_plane && !m.robust) continue;  // the baseline has no plane prior: see the "no plane" row
         const Row r = runScenario(sc, m, n, trials, seed);
+        if (quality) quality_rows.push_back(qualityRow(sc, n, m, r.quality));
         std::printf("| %s | %zu | %s | %.1f | %.4f | %.2f | %.2f | %.2f | %.2f |\n", sc.name, n, m.name,
                     100.0 * r.success / r.trials, quantile(r.score, 0.5), quantile(r.wall, 0.5),
                     quantile(r.wall, 0.9), quantile(r.cpu, 0.5), quantile(r.cpu, 0.9));
         std::fflush(stdout);
       }
     }
+  }
+
+  if (quality) {
+    std::printf("\n## Fit quality verdict (assessSuperquadricFit) on the same fits\n\n| scenario | N | method | false "
+                "alarms / successes | detected / failures | min inlier fraction | max rms / size | max threshold / size "
+                "| max inside | max model / data | max gap / height | max below plane |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const auto& line : quality_rows) std::printf("%s", line.c_str());
+    std::fflush(stdout);
   }
 
   if (scaling) {

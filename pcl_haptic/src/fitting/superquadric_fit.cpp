@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <numeric>
@@ -433,7 +434,16 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
         fit.outliers.push_back(static_cast<pcl::index_t>(i));
       }
     }
-    fit.rms = fit.inliers.empty() ? 0.0 : std::sqrt(sum / fit.inliers.size()) * scale;
+    // A model that explains fewer points than a fit needs is no fit (e.g. a threshold far below the noise): an
+    // rms over no inliers would read as a perfect fit.
+    if (fit.inliers.size() < kMinSuperquadricFitPoints) {
+      char threshold[32];
+      std::snprintf(threshold, sizeof threshold, "%.3g", tau * scale);
+      throw FitError("only " + std::to_string(fit.inliers.size()) + " of " + std::to_string(points.size()) +
+                     " points lie within the inlier threshold " + threshold + " of the fitted model; a fit needs " +
+                     "at least " + std::to_string(kMinSuperquadricFitPoints) + " inliers");
+    }
+    fit.rms = std::sqrt(sum / fit.inliers.size()) * scale;
     fit.threshold = tau * scale;
   }
 
