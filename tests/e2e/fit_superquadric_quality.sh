@@ -48,13 +48,14 @@ expect_flagged "$T/wedge.json" "$T/stderr" "support plane 0.978 m from the neare
 expect_flagged "$T/wedge.json" "$T/stderr" "times the half-extent of its inliers"
 
 # A whole room scan (organised 640 x 480, sensor at the origin): the model is a box of floor and walls seen from
-# inside. The same scan of the box alone is an object seen from outside: ok.
+# inside. The same scan of the box alone (113 203 points) is an object seen from outside: ok. (At 160 x 120 the
+# box's three visible faces are fitted by a 40 m wedge, which the model-extent criterion flags: also right.)
 room_scan "$T/room.pcd"
 expect_exit 0 $F "$T/room.pcd"
 cp "$T/stdout" "$T/room.json"
 [ "$(json "$T/room.json" '.points')" = 307200 ] || fail "room scan points"
 expect_flagged "$T/room.json" "$T/stderr" "turned away from the sensor"
-room_scan "$T/object.pcd" object 160 120
+room_scan "$T/object.pcd" object
 $F -q "$T/object.pcd" > "$T/object.json"
 [ "$(quality_of "$T/object.json")" = true ] || { reasons_of "$T/object.json" >&2; fail "scanned box flagged"; }
 

@@ -90,8 +90,9 @@ constexpr double kMaxContourRmsRatio = 0.15;
 constexpr double kMaxContourRmsToThreshold = 0.4;
 /// Smallest coverage (the fitter refuses below ContourFitOptions::min_coverage = 0.5). The paper's shapes: >= 0.97.
 constexpr double kMinContourCoverage = 0.75;
-/// Fewest contour inliers / in-plane points. The paper's shapes: >= 0.95 (10 % outliers, most removed by RANSAC).
-constexpr double kMinContourInlierFraction = 0.5;
+/// Fewest contour inliers / in-plane points. The paper's shapes: at least 0.95 (10 % outliers, most removed by
+/// RANSAC); a 3 x 3 grid fitted as 2 x 2 (one line of each family unexplained): at most 0.8.
+constexpr double kMinContourInlierFraction = 0.85;
 
 }  // namespace fit_quality
 
