@@ -48,3 +48,6 @@ pcl_haptic_add_e2e(fit_superquadric)
 # White-box test of the refiner's private cost functions.
 pcl_haptic_add_test(test_superquadric_costs test_superquadric_costs.cpp)
 target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}/pcl_haptic/src)
+# The shared option rules, every README/--help example, and the sweep of every tool with one table of bad inputs.
+pcl_haptic_add_e2e(options)
+pcl_haptic_add_e2e(examples)

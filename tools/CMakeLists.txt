@@ -1,5 +1,5 @@
 # Tool support shared by the commands: CLI11 parsing, exit codes, logging. Not installed, not an algorithm.
-add_library(pcl_haptic_tool_support STATIC common/tool.cpp)
+add_library(pcl_haptic_tool_support STATIC common/tool.cpp common/options.cpp)
 target_include_directories(pcl_haptic_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(pcl_haptic_tool_support PUBLIC pcl_haptic CLI11::CLI11)
 target_compile_options(pcl_haptic_tool_support PRIVATE ${PCL_HAPTIC_WARNINGS})

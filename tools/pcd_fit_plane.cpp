@@ -1,4 +1,6 @@
 // pcd_fit_plane: the paper's PCA plane and sigma, optionally robust (RANSAC), Fig. 5 colouring, in-plane contours.
+#include "options.h"
+#include "steps.h"
 #include "tool.h"
 
 #include "pcl_haptic/fitting/contour_fit.h"
@@ -18,6 +20,9 @@
 namespace {
 
 using namespace pcl_haptic;
+
+/// --ransac-iterations at most: 1e8 tries cost minutes, far past where RANSAC stops finding better planes.
+constexpr long long kMaxRansacIterations = 100'000'000;
 
 nlohmann::json points3d(const std::vector<Eigen::Vector2d>& uv, const PlaneFitResult& plane) {
   nlohmann::json out = nlohmann::json::array();
@@ -48,8 +53,8 @@ std::string joinMm(const std::vector<double>& values) {
 int main(int argc, char** argv) {
   tools::Tool tool("pcd_fit_plane",
                    "Fit the PCA plane of a cloud (normal = smallest eigenvector, oriented towards the viewpoint) and "
-                   "report sigma, the standard deviation of the point-to-plane distances, as JSON on stdout "
-                   "(metres); optionally robust, coloured/projected clouds and an in-plane contour primitive. A "
+                   "report sigma, the standard deviation of the point-to-plane distances, as JSON on stdout or "
+                   "--json FILE (metres); optionally robust, coloured/projected clouds and an in-plane contour primitive. A "
                    "summary in millimetres goes to stderr.",
                    "pcd_sample_contour --shape circle --plane-noise 0.005 - | pcd_fit_plane --contour circle "
                    "--colored fig5.pcd -");
@@ -63,31 +68,37 @@ int main(int argc, char** argv) {
   app.add_option("--ransac", ransac,
                  "Robust mode: PCL plane RANSAC with this inlier distance (metres) first, then the PCA on its "
                  "inliers; 0 = off")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--ransac-iterations", ransac_iterations, "RANSAC iterations at most")->check(CLI::PositiveNumber);
-  app.add_option("--viewpoint", viewpoint, "The normal points towards this point (x,y,z, metres), e.g. the camera")
-      ->delimiter(',')->expected(3);
+      ->check(tools::nonNegativeLength());
+  app.add_option("--ransac-iterations", ransac_iterations, "RANSAC iterations at most")
+      ->check(tools::countInRange(1, kMaxRansacIterations));
+  tools::addVectorOption(app, "--viewpoint", viewpoint, 3,
+                         "The normal points towards this point (x,y,z, metres), e.g. the camera", tools::coordinate());
   app.add_option("--colored", colored_path,
                  "Write the input with an rgb field (red below the plane, green above, brighter = farther; Fig. 5)");
   app.add_option("--projected", projected_path, "Write the points projected into the plane, with u, v fields");
   app.add_option("--contour", contour, "Fit an in-plane contour to the (inlier) points: circle, polygon or grid")
       ->check(CLI::IsMember({"circle", "polygon", "grid"}));
-  app.add_option("--sides", sides, "polygon: number of sides")->check(CLI::Range(3, 64));
-  app.add_option("--cells", cells, "grid: rows,cols of cells")->delimiter(',')->expected(2)->check(CLI::PositiveNumber);
+  app.add_option("--sides", sides, "polygon: number of sides")->check(tools::countInRange(3, 64));
+  tools::addVectorOption(app, "--cells", cells, 2, "grid: rows,cols of cells",
+                         tools::countInRange(1, tools::kMaxGridCells));
   app.add_option("--contour-threshold", contour_threshold,
                  "Inlier distance to the contour (metres); 0 = max(3 sigma, 1 % of the in-plane extent)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::nonNegativeLength());
   app.add_option("--encoding", encoding_name, "Encoding of the written clouds: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
+  const tools::JsonResult json(app);
 
   return tool.run(argc, argv, [&] {
     if (io::isStdStream(colored_path) || io::isStdStream(projected_path))
       throw tools::usageError("--colored/--projected", "need a file: stdout carries the JSON result");
+    tools::Step read_step(tool, "read");
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
     const std::string name = io::isStdStream(input) ? "<stdin>" : input;
+    const std::size_t total = blob.width * blob.height;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points dropped");
+    read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");
     // PCL 1.13's fromPCLPointCloud2 indexes element 0 of an empty cloud (UBSan): say what is wrong first.
     if (blob.width * blob.height == 0) throw std::runtime_error(name + ": a plane needs at least 3 points, got 0");
     auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
@@ -99,15 +110,18 @@ int main(int argc, char** argv) {
     fit.setRansacDistanceThreshold(ransac);
     fit.setRansacMaxIterations(ransac_iterations);
     PlaneFitResult plane;
+    tools::Step fit_step(tool, "fit");
     try {
       fit.compute(plane);
     } catch (const PlaneFitError& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
+    fit_step.done((ransac > 0 ? "RANSAC " + tools::readable(ransac) + " m + PCA: " : std::string("PCA: ")) +
+                  std::to_string(plane.inliers.size()) + " inliers, sigma " + mm(plane.sigma) + " mm");
 
-    nlohmann::json j = io::makeResult("pcd_fit_plane", input);
+    nlohmann::json j = tools::makeResult(tool, input);
     j["points"] = plane.indices.size();
-    j["non_finite_dropped"] = non_finite;
+    j["non_finite"] = non_finite;
     j["inliers"] = plane.inliers.size();
     j["outliers"] = plane.outliers.size();
     j["ransac_distance"] = ransac > 0 ? nlohmann::json(ransac) : nlohmann::json(nullptr);
@@ -128,6 +142,7 @@ int main(int argc, char** argv) {
               mm(plane.max_distance) + " mm, flatness " + std::to_string(plane.flatness));
 
     if (!contour.empty()) {
+      tools::Step contour_step(tool, "contour");
       ContourFitOptions options;
       options.threshold = contour_threshold > 0 ? contour_threshold : defaultContourThreshold(plane);
       const Eigen::Matrix2Xd uv = inPlaneCoordinates(*cloud, plane.inliers, plane);
@@ -179,12 +194,16 @@ int main(int argc, char** argv) {
       } catch (const ContourFitError& e) {
         throw std::runtime_error(name + ": " + e.what());
       }
+      contour_step.done(contour + ": " + std::to_string(c["inliers"].get<std::size_t>()) + " inliers of " +
+                        std::to_string(uv.cols()) + ", threshold " + mm(options.threshold) + " mm");
       j["contour"] = c;
     }
 
+    tools::Step write_step(tool, "write");
     const auto encoding = io::parseEncoding(encoding_name);
     if (!colored_path.empty()) io::writePCD(colored_path, colorByPlaneDistance(blob, plane), encoding);
     if (!projected_path.empty()) io::writePCD(projected_path, projectOntoPlane(blob, plane), encoding);
-    io::writeJson(j, std::cout);
+    json.write(j, false);
+    write_step.done(json.path().empty() || io::isStdStream(json.path()) ? "JSON to <stdout>" : json.path());
   });
 }

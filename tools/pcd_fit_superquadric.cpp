@@ -1,5 +1,7 @@
 // pcd_fit_superquadric: robust superquadric fit of a contact cloud (SuperquadricFitter), as JSON; optional surface
 // samples, mesh, and inlier / outlier clouds.
+#include "options.h"
+#include "steps.h"
 #include "tool.h"
 
 #include "pcl_haptic/fitting/superquadric_fitter.h"
@@ -47,12 +49,11 @@ int main(int argc, char** argv) {
       "JSON: model.{a, epsilon, taper, center, rotation (3x3 row-major, columns = model axes in the cloud frame), "
       "class (box, cylinder, sphere, ellipsoid, wedge, other)}, stddev.{a, epsilon, taper, center, rotation "
       "(radians about the model axes)}, points, non_finite, inliers, outliers, rms (radial, metres), threshold "
-      "(metres), fit_ms (wall time of the fit alone). When a PCD output is '-' (stdout), the JSON goes to stderr "
-      "(or to --json FILE).",
+      "(metres), fit_ms (wall time of the fit alone). The JSON goes to stdout, or to --json FILE; when a PCD output "
+      "is '-' (stdout), only to --json FILE.",
       "pcd_sample_superquadric --random --seed 3 --noise-rel 0.02 --outliers 0.2 - | pcd_fit_superquadric - "
       "--mesh fit.vtk");
-  std::string input, surface_path, mesh_path, inliers_path, outliers_path, json_path,
-      encoding_name = "binary_compressed";
+  std::string input, surface_path, mesh_path, inliers_path, outliers_path, encoding_name = "binary_compressed";
   double threshold = 0;
   std::vector<double> plane;
   bool no_taper = false, float_on_plane = false;
@@ -66,32 +67,31 @@ int main(int argc, char** argv) {
   app.add_option("--threshold", threshold,
                  "Inlier distance (radial, metres); default 0 = automatic: 3 x the robust sigma (1.4826 x median "
                  "|residual|) of the best start")
-      ->check(CLI::NonNegativeNumber);
-  auto* plane_opt = app.add_option("--support-plane", plane,
-                                   "Table plane a,b,c,d (ax + by + cz + d = 0, normal pointing towards the object): "
-                                   "model z along the normal, yaw-only rotation, the model stands on the plane")
-                        ->delimiter(',')
-                        ->expected(4);
+      ->check(tools::nonNegativeLength());
+  auto* plane_opt = tools::addVectorOption(app, "--support-plane", plane, 4,
+                                           "Table plane a,b,c,d (ax + by + cz + d = 0, normal pointing towards the "
+                                           "object): model z along the normal, yaw-only rotation, the model stands on "
+                                           "the plane");
   app.add_flag("--float", float_on_plane,
                "With --support-plane: only keep the model above the plane instead of standing on it")
       ->needs(plane_opt);
   app.add_flag("--no-taper", no_taper, "Fix the tapering at tx = ty = 0 (11 parameters instead of 13)");
   app.add_option("--surface", surface_path, "Write points sampled on the fitted closed surface to this PCD (or -)");
-  app.add_option("--surface-points", surface_points, "--surface: number of points (>= 10000)")
-      ->check(CLI::Range(std::size_t{10000}, std::size_t{100000000}));
+  app.add_option("--surface-points", surface_points, "--surface: number of points")
+      ->check(tools::countInRange(10000, tools::kMaxGeneratedPoints));
   app.add_option("--mesh", mesh_path, "Write the fitted surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply");
-  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge, in [1, 1024]")
-      ->check(CLI::Range(1, 1024));
+  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge")
+      ->check(tools::countInRange(1, 1024));
   app.add_option("--inliers", inliers_path, "Write the inlier points (all input fields) to this PCD (or -)");
   app.add_option("--outliers", outliers_path, "Write the outlier points (all input fields) to this PCD (or -)");
-  app.add_option("--json", json_path, "Write the JSON result to this file instead of stdout");
+  const tools::JsonResult json(app);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
 
   return tool.run(argc, argv, [&] {
     const int stdout_outputs = (surface_path == "-") + (inliers_path == "-") + (outliers_path == "-");
     if (stdout_outputs > 1) throw tools::usageError("--surface/--inliers/--outliers", "only one can be stdout (-)");
-    if (json_path == "-") throw tools::usageError("--json", "needs a file name (stdout is the default)");
+    json.validate(stdout_outputs > 0);
     if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
       throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
     SuperquadricFitterOptions options;
@@ -106,15 +106,19 @@ int main(int argc, char** argv) {
       options.support_plane = p;
     }
 
+    tools::Step read_step(tool, "read");
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
     const std::string name = input == "-" ? "<stdin>" : input;
+    const std::size_t total = blob.width * blob.height;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::fromPCLPointCloud2(blob, *cloud);
+    read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");
 
     SuperquadricFit fit;
+    tools::Step fit_step(tool, "fit");
     try {
       SuperquadricFitter<pcl::PointXYZ> fitter(options);
       fitter.setInputCloud(cloud);
@@ -123,7 +127,14 @@ int main(int argc, char** argv) {
       throw std::runtime_error(name + ": " + e.what());
     }
 
-    nlohmann::json result = io::makeResult(tool.name(), name);
+    {
+      std::ostringstream details;
+      details << toString(fit.shape) << ", " << fit.inliers.size() << " inliers, rms " << fit.rms << " m, threshold "
+              << fit.threshold << " m";
+      fit_step.done(details.str());
+    }
+
+    nlohmann::json result = tools::makeResult(tool, input);
     result["model"] = modelJson(fit);
     result["stddev"] = stddevJson(fit);
     result["points"] = cloud->size();
@@ -136,6 +147,7 @@ int main(int argc, char** argv) {
     result["seed"] = tool.seed();
     if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
 
+    tools::Step write_step(tool, "write");
     const auto encoding = io::parseEncoding(encoding_name);
     if (!surface_path.empty()) {
       std::mt19937 rng(tool.seed());
@@ -148,10 +160,12 @@ int main(int argc, char** argv) {
     if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(fit.model, {mesh_resolution, false}));
     if (!inliers_path.empty()) io::writePCD(inliers_path, blob, fit.inliers, encoding);
     if (!outliers_path.empty()) io::writePCD(outliers_path, blob, fit.outliers, encoding);
-    if (!json_path.empty())
-      io::writeFileAtomically(json_path, [&](std::ostream& os) { io::writeJson(result, os); });
-    else
-      io::writeJson(result, stdout_outputs > 0 ? std::cerr : std::cout);
+    json.write(result, stdout_outputs > 0);
+    std::string written;
+    for (const std::string* path :
+         std::initializer_list<const std::string*>{&surface_path, &mesh_path, &inliers_path, &outliers_path, &json.path()})
+      if (!path->empty()) written += (written.empty() ? "" : ", ") + (io::isStdStream(*path) ? "<stdout>" : *path);
+    write_step.done(written.empty() ? "JSON to <stdout>" : written);
 
     std::ostringstream summary;
     summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()

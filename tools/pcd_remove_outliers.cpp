@@ -1,52 +1,78 @@
 // pcd_remove_outliers: drop isolated contact points with PCL's statistical or radius outlier filter.
+#include "options.h"
+#include "steps.h"
 #include "tool.h"
 
 #include "pcl_haptic/filters/outlier_removal.h"
+#include "pcl_haptic/io/json_output.h"
 #include "pcl_haptic/io/pcd_stream.h"
-
 
 #include <sstream>
 
 int main(int argc, char** argv) {
   using namespace pcl_haptic;
   tools::Tool tool("pcd_remove_outliers",
-                   "Remove outlier points from a PCD cloud (PCL statistical or radius filter); all fields kept.",
+                   "Remove outlier points from a PCD cloud (PCL statistical or radius filter); all fields kept. When the "
+                   "cloud goes to a file, a JSON summary goes to stdout (or to --json FILE): points, non_finite, "
+                   "kept, removed, method.",
                    "pcd_sample_contour --shape circle --outliers 0.1 - | pcd_remove_outliers - clean.pcd");
   std::string input, output = "-", removed_path, method = "statistical", encoding_name = "binary_compressed";
   int k = 8, min_neighbors = 2;
   double stddev_mult = 1.0, radius = 0.0;
   auto& app = tool.app();
   app.add_option("INPUT", input, "Input PCD file, or - for stdin")->required()->check(tools::kExistingFileOrStdin);
-  app.add_option("OUTPUT", output, "Output PCD file, or - for stdout");
-  app.add_option("-o,--output", output, "Same as OUTPUT");
+  app.add_option("OUTPUT", output, "Write the kept points to this PCD file, or - for stdout");
+  app.add_option("-o,--output", output, "Write the kept points to this PCD file, or - for stdout (same as OUTPUT)");
   app.add_option("--method", method, "statistical (mean k-NN distance) or radius (neighbour count)")
       ->check(CLI::IsMember({"statistical", "radius"}));
-  app.add_option("-k,--mean-k", k, "statistical: number of neighbours to average over")->check(CLI::PositiveNumber);
+  app.add_option("-k,--mean-k", k, "statistical: number of neighbours to average over")
+      ->check(tools::countInRange(1, tools::kMaxNeighbours));
   app.add_option("-s,--stddev", stddev_mult,
                  "statistical: remove points whose mean distance exceeds mean + s * stddev")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::nonNegative());
+  // No default shown: there is none, --method radius needs a radius.
   app.add_option("-r,--radius", radius, "radius: search radius in cloud units (metres); required for radius")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::positiveLength())
+      ->default_str("");
   app.add_option("-n,--min-neighbors", min_neighbors, "radius: keep points with at least n neighbours in radius")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--removed", removed_path, "Also write the removed points to this PCD file (or -)");
+      ->check(tools::countInRange(0, tools::kMaxNeighbours));
+  app.add_option("--removed", removed_path, "Write the removed points to this PCD file (or -)");
+  const tools::JsonResult json(app);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
 
   return tool.run(argc, argv, [&] {
     if (method == "radius" && !(radius > 0)) throw tools::usageError("--radius", "is required for --method radius");
     if (output == "-" && removed_path == "-") throw tools::usageError("--removed", "cannot be stdout when OUTPUT is stdout");
+    const bool cloud_on_stdout = io::isStdStream(output) || io::isStdStream(removed_path);
+    json.validate(cloud_on_stdout);
+    const std::string name = io::isStdStream(input) ? "<stdin>" : input;
+    tools::Step read_step(tool, "read");
     pcl::PCLPointCloud2 cloud;
     io::readPCD(input, cloud);
     const std::size_t total = cloud.width * cloud.height;
     const std::size_t non_finite = io::removeNonFinitePoints(cloud);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points dropped");
+    read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");
 
+    tools::Step filter_step(tool, "filter");
     const OutlierSplit split = method == "statistical" ? splitStatisticalOutliers(cloud, k, stddev_mult)
                                                        : splitRadiusOutliers(cloud, radius, min_neighbors);
+    filter_step.done(method + ": " + std::to_string(split.kept.size()) + " kept, " +
+                     std::to_string(split.removed.size()) + " removed");
+    nlohmann::json result = tools::makeResult(tool, input);
+    result["points"] = cloud.width * cloud.height;
+    result["non_finite"] = non_finite;
+    result["kept"] = split.kept.size();
+    result["removed"] = split.removed.size();
+    result["method"] = method;
+    tools::Step write_step(tool, "write");
     const auto encoding = io::parseEncoding(encoding_name);
     io::writePCD(output, cloud, split.kept, encoding);
     if (!removed_path.empty()) io::writePCD(removed_path, cloud, split.removed, encoding);
+    json.write(result, cloud_on_stdout);
+    write_step.done((io::isStdStream(output) ? std::string("<stdout>") : output) +
+                    (removed_path.empty() ? "" : ", " + removed_path) + (json.path().empty() ? "" : ", " + json.path()));
     std::ostringstream summary;
     summary << total << " points read, " << split.kept.size() << " kept, " << split.removed.size()
             << " removed as outliers (" << method << "), " << non_finite << " non-finite dropped";

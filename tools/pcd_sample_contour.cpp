@@ -1,4 +1,6 @@
 // pcd_sample_contour: synthetic contour-following clouds of the paper's planar shapes (circle, triangle, grid).
+#include "options.h"
+#include "steps.h"
 #include "tool.h"
 
 #include "pcl_haptic/geometry/contour_sampler.h"
@@ -17,14 +19,19 @@ using namespace pcl_haptic;
 
 Eigen::Vector3d toVector(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
-nlohmann::json truthJson(const ContourSampleOptions& o, const ContourSample& sample) {
+/// The paper's point counts per shape (contour points, no outliers), the default of -n.
+int paperPointCount(ContourShape shape) {
+  return shape == ContourShape::circle ? 245 : shape == ContourShape::triangle ? 259 : 1387;
+}
+
+nlohmann::json truthJson(const tools::Tool& tool, const ContourSampleOptions& o, const ContourSample& sample,
+                         int outliers) {
   const ContourTruth& t = sample.truth;
-  nlohmann::json j = io::makeResult("pcd_sample_contour", "");
-  j.erase("input");
+  nlohmann::json j = tools::makeGeneratedResult(tool);
   j["shape"] = toString(o.shape);
   j["size"] = o.size;
   j["points"] = sample.cloud.size();
-  j["outliers"] = static_cast<int>(std::lround(o.outlier_fraction * o.points));
+  j["outliers"] = outliers;
   j["plane_noise"] = o.plane_noise;
   j["in_plane_noise"] = o.in_plane_noise;
   j["seed"] = o.seed;
@@ -56,39 +63,44 @@ int main(int argc, char** argv) {
                    "(0 contour, 1 outlier).",
                    "pcd_sample_contour --shape triangle --plane-noise 0.006 --outliers 0.1 - | pcd_fit_plane "
                    "--ransac 0.02 --contour polygon --sides 3 -");
-  std::string output = "-", shape_name = "circle", encoding_name = "binary_compressed", truth_path;
+  std::string output = "-", shape_name = "circle", encoding_name = "binary_compressed";
   ContourSampleOptions o;
   std::vector<int> cells{3, 3};
   std::vector<double> center{0.0, 0.0, 0.5}, normal{0.0, 0.0, -1.0};
-  double angle_deg = 0.0;
+  double angle_deg = 0.0, outlier_fraction = 0.0;
   bool random_pose = false;
   int points = 0;
   auto& app = tool.app();
   tool.addSeedOption();
-  app.add_option("OUTPUT", output, "Output PCD file, or - for stdout");
-  app.add_option("-o,--output", output, "Same as OUTPUT");
+  app.add_option("OUTPUT", output, "Write the cloud to this PCD file, or - for stdout");
+  app.add_option("-o,--output", output, "Write the cloud to this PCD file, or - for stdout (same as OUTPUT)");
   app.add_option("--shape", shape_name, "circle (diameter = size), triangle (base = height = size) or grid")
       ->check(CLI::IsMember({"circle", "triangle", "grid"}));
-  app.add_option("--size", o.size, "Edge of the square bounding box, metres")->check(CLI::PositiveNumber);
-  app.add_option("--cells", cells, "grid: rows,cols of cells")->delimiter(',')->expected(2)->check(CLI::PositiveNumber);
+  app.add_option("--size", o.size, "Edge of the square bounding box, metres")->check(tools::positiveLength());
+  tools::addVectorOption(app, "--cells", cells, 2, "grid: rows,cols of cells",
+                         tools::countInRange(1, tools::kMaxGridCells));
   app.add_option("-n,--points", points,
-                 "Number of points, outliers included; 0 = the paper's count (circle 245, triangle 259, grid 1387)")
-      ->check(CLI::NonNegativeNumber);
+                 "Contour points, outliers not included; 0 = the paper's count (circle 245, triangle 259, grid 1387)")
+      ->check(tools::countInRange(0, tools::kMaxGeneratedPoints));
   app.add_option("--plane-noise", o.plane_noise, "Gaussian noise along the plane normal (standard deviation, metres)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::nonNegativeLength());
   app.add_option("--in-plane-noise", o.in_plane_noise,
                  "Gaussian noise on each in-plane axis (standard deviation, metres)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--outliers", o.outlier_fraction,
-                 "Fraction of the points replaced by outliers, uniform in 1.5 size x 1.5 size x size about the shape")
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--center", center, "Centre of the bounding box, metres (x,y,z)")->delimiter(',')->expected(3);
-  app.add_option("--normal", normal, "Plane normal (x,y,z, any length); default faces a camera at the origin")
-      ->delimiter(',')->expected(3);
-  app.add_option("--angle", angle_deg, "Rotation of the shape about the normal, degrees");
+      ->check(tools::nonNegativeLength());
+  app.add_option("--outliers", outlier_fraction,
+                 "Outliers added to the -n contour points: round(FRACTION * n) more points, uniform in 1.5 size x "
+                 "1.5 size x size about the shape")
+      ->check(tools::fraction());
+  tools::addVectorOption(app, "--center", center, 3, "Centre of the bounding box, metres (x,y,z)",
+                         tools::coordinate());
+  tools::addVectorOption(app, "--normal", normal, 3,
+                         "Plane normal (x,y,z, any length); default faces a camera at the origin");
+  app.add_option("--angle", angle_deg, "Rotation of the shape about the normal, degrees")
+      ->check(tools::finiteNumber());
   app.add_flag("--random-pose", random_pose,
                "Random rotation and a centre in [-0.3,0.3]^2 x [0.3,0.8] m (from --seed); overrides the pose options");
-  app.add_option("--truth", truth_path, "Also write the true shape as JSON to this file");
+  // --truth: the name this result had before every tool got --json.
+  const tools::JsonResult json(app, "--json,--truth");
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
 
@@ -97,19 +109,29 @@ int main(int argc, char** argv) {
     o.rows = cells[0];
     o.cols = cells[1];
     o.seed = tool.seed();
-    o.points = points > 0 ? points : o.shape == ContourShape::circle ? 245 : o.shape == ContourShape::triangle ? 259 : 1387;
+    // --outliers adds to the -n contour points (as in pcd_sample_superquadric); the sampler replaces a fraction of
+    // its total, so it gets the total and the exact fraction that reproduces the outlier count.
+    const int contour_points = points > 0 ? points : paperPointCount(o.shape);
+    const int outliers = static_cast<int>(std::lround(outlier_fraction * contour_points));
+    o.points = contour_points + outliers;
+    o.outlier_fraction = static_cast<double>(outliers) / o.points;
     if (toVector(normal).norm() == 0) throw tools::usageError("--normal", "must not be zero");
+    json.validate(io::isStdStream(output));
     o.pose = random_pose ? randomContourPose(tool.seed() ^ 0x9e3779b9u)
                          : contourPose(toVector(center), toVector(normal), angle_deg * M_PI / 180.0);
+    tools::Step sample_step(tool, "sample");
     const ContourSample sample = sampleContour(o);
+    sample_step.done(std::to_string(contour_points) + " " + shape_name + " points + " + std::to_string(outliers) +
+                     " outliers");
+    tools::Step write_step(tool, "write");
     io::writePCD(output, sample.cloud, io::parseEncoding(encoding_name));
-    const nlohmann::json truth = truthJson(o, sample);
-    if (!truth_path.empty())
-      io::writeFileAtomically(truth_path, [&](std::ostream& os) { io::writeJson(truth, os); });
-    if (!io::isStdStream(output)) io::writeJson(truth, std::cout);
+    const nlohmann::json truth = truthJson(tool, o, sample, outliers);
+    json.write(truth, io::isStdStream(output));
+    write_step.done((io::isStdStream(output) ? std::string("<stdout>") : output) +
+                    (json.path().empty() ? "" : ", " + json.path()));
     std::ostringstream summary;
     summary << sample.cloud.size() << " points of a " << o.size * 1000 << " mm " << shape_name << " ("
-            << truth["outliers"].get<int>() << " outliers, noise " << o.plane_noise * 1000 << " mm normal / "
+            << outliers << " outliers, noise " << o.plane_noise * 1000 << " mm normal / "
             << o.in_plane_noise * 1000 << " mm in plane)";
     tool.info(summary.str());
   });

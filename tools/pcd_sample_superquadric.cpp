@@ -1,5 +1,7 @@
 // pcd_sample_superquadric: a test cloud on a known superquadric (given or random), with noise, outliers and
 // partial views, plus the true parameters as JSON and the true surface as a mesh.
+#include "options.h"
+#include "steps.h"
 #include "tool.h"
 
 #include "pcl_haptic/geometry/superquadric_mesh.h"
@@ -22,6 +24,11 @@ namespace {
 using pcl_haptic::Superquadric;
 using View = pcl_haptic::SyntheticCloudOptions::View;
 
+/// --scale at most: the random semi-axes reach 2.5 x scale, which must stay within tools::kMaxLength.
+constexpr double kMaxScale = pcl_haptic::tools::kMaxLength / 2.5;
+/// --noise-rel at most: a sigma of 1000 mean semi-axes leaves no trace of the shape; beyond it is a typo.
+constexpr double kMaxRelativeNoise = 1000;
+
 /// The fields pcd_fit_superquadric reports for a fitted model: model.a, .epsilon, .taper, .center, .rotation
 /// (3x3 row-major, columns = model axes in the cloud frame).
 
@@ -40,33 +47,36 @@ int main(int argc, char** argv) {
   tools::Tool tool("pcd_sample_superquadric",
                    "Sample a test cloud on a superquadric (given or random): area-uniform surface points with noise, "
                    "outliers and partial views; PCD fields x y z label (0 surface, 1 outlier). The true parameters "
-                   "go to stdout as JSON when the cloud goes to a file.",
-                   "pcd_sample_superquadric --random --seed 7 --noise-rel 0.02 --outliers 0.2 --truth truth.json "
-                   "| pcd_fit_superquadric -");
+                   "go to stdout as JSON when the cloud goes to a file (or to --json FILE).",
+                   "pcd_sample_superquadric --random --seed 7 --noise-rel 0.02 --outliers 0.2 --json truth.json "
+                   "- | pcd_fit_superquadric -");
   std::vector<double> size{0.05, 0.05, 0.05}, epsilon{1, 1}, taper{0, 0}, center{0, 0, 0}, rotation{0, 0, 0},
       quaternion;
   bool random = false, upright = false, random_taper = false, mesh_half = false;
   double random_scale = 1.0, noise = 0, noise_rel = 0, outliers = 0, keep = 0.6, cut = 0.25;
   std::size_t points = 300;
   int mesh_resolution = 64;
-  std::string view_name = "full", output = "-", truth_path, mesh_path, encoding_name = "binary_compressed";
+  std::string view_name = "full", output = "-", mesh_path, encoding_name = "binary_compressed";
   auto& app = tool.app();
   tool.addSeedOption();
   // Shape, given explicitly.
-  auto* size_opt = app.add_option("--size", size, "Semi-axes a1,a2,a3 in metres (> 0)")->delimiter(',')->expected(3);
-  auto* eps_opt = app.add_option("--epsilon", epsilon, "Shape exponents e1,e2 in [0.1, 2]: e1 shapes the z profile, "
-                                 "e2 the x-y section (box 0.1,0.1; cylinder 0.1,1; ellipsoid 1,1)")
-                      ->delimiter(',')->expected(2);
-  auto* taper_opt = app.add_option("--taper", taper, "Tapering tx,ty along the model z axis, each in [-1, 1]")
-                        ->delimiter(',')->expected(2);
-  app.add_option("--center", center, "Centre x,y,z in metres (with --random: added to the random shape's centre 0)")
-      ->delimiter(',')->expected(3);
-  auto* rot_opt = app.add_option("--rotation", rotation,
-                                 "Orientation roll,pitch,yaw in degrees: R = Rz(yaw) Ry(pitch) Rx(roll); the columns of "
-                                 "R are the model axes in the cloud frame")
-                      ->delimiter(',')->expected(3);
-  auto* quat_opt = app.add_option("--quaternion", quaternion, "Orientation as a quaternion w,x,y,z (normalised)")
-                       ->delimiter(',')->expected(4)->excludes(rot_opt);
+  auto* size_opt = tools::addVectorOption(app, "--size", size, 3, "Semi-axes a1,a2,a3 in metres",
+                                          tools::positiveLength());
+  auto* eps_opt = tools::addVectorOption(app, "--epsilon", epsilon, 2,
+                                         "Shape exponents e1,e2: e1 shapes the z profile, e2 the x-y section (box "
+                                         "0.1,0.1; cylinder 0.1,1; ellipsoid 1,1)",
+                                         tools::inInterval(0.1, tools::Bound::closed, 2, tools::Bound::closed));
+  auto* taper_opt = tools::addVectorOption(app, "--taper", taper, 2, "Tapering tx,ty along the model z axis",
+                                           tools::inInterval(-1, tools::Bound::closed, 1, tools::Bound::closed));
+  tools::addVectorOption(app, "--center", center, 3,
+                         "Centre x,y,z in metres (with --random: added to the random shape's centre 0)",
+                         tools::coordinate());
+  auto* rot_opt = tools::addVectorOption(app, "--rotation", rotation, 3,
+                                         "Orientation roll,pitch,yaw in degrees: R = Rz(yaw) Ry(pitch) Rx(roll); the "
+                                         "columns of R are the model axes in the cloud frame");
+  auto* quat_opt = tools::addVectorOption(app, "--quaternion", quaternion, 4,
+                                          "Orientation as a quaternion w,x,y,z (normalised)")
+                       ->excludes(rot_opt);
   // Shape, random.
   auto* random_opt = app.add_flag("--random", random,
                                   "Random shape of the EMS benchmark protocol: e1, e2 uniform in [0.1, 2], a uniform in "
@@ -77,41 +87,41 @@ int main(int argc, char** argv) {
       ->needs(random_opt);
   app.add_flag("--random-taper", random_taper, "With --random: tx, ty uniform in [-0.5, 0.5]")->needs(random_opt);
   app.add_option("--scale", random_scale, "With --random: scale factor of the random shape (0.05 gives 2.5-12.5 cm)")
-      ->needs(random_opt)->check(CLI::PositiveNumber);
+      ->needs(random_opt)->check(tools::inInterval(0, tools::Bound::open, kMaxScale, tools::Bound::closed));
   // The cloud.
-  app.add_option("-n,--points", points, "Surface points kept (after the partial-view cut), before outliers")
-      ->check(CLI::PositiveNumber);
+  app.add_option("-n,--points", points, "Surface points kept (after the partial-view cut), outliers not included")
+      ->check(tools::countInRange(1, tools::kMaxGeneratedPoints));
   auto* noise_opt = app.add_option("--noise", noise, "Gaussian noise sigma per coordinate, metres")
-                        ->check(CLI::NonNegativeNumber);
+                        ->check(tools::nonNegativeLength());
   app.add_option("--noise-rel", noise_rel, "Gaussian noise sigma as a fraction of the mean semi-axis (EMS: 0.02)")
-      ->check(CLI::NonNegativeNumber)->excludes(noise_opt);
-  app.add_option("--outliers", outliers, "Add round(FRACTION * points) outliers, uniform in the surface points' "
-                 "bounding box enlarged 1.5x (EMS: 0.2)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(tools::inInterval(0, tools::Bound::closed, kMaxRelativeNoise, tools::Bound::closed))
+      ->excludes(noise_opt);
+  app.add_option("--outliers", outliers, "Outliers added to the -n surface points: round(FRACTION * n) more points, "
+                 "uniform in the surface points' bounding box enlarged 1.5x (EMS: 0.2)")
+      ->check(tools::fraction());
   app.add_option("--view", view_name, "full; seed (the --keep fraction of points nearest a random surface point); "
                  "bottom-cut (no points in the lowest --cut fraction of the height along cloud z)")
       ->check(CLI::IsMember({"full", "seed", "bottom-cut"}));
-  auto* keep_opt = app.add_option("--keep", keep, "--view seed: fraction of the surface kept, in (0, 1]")
-                       ->check(CLI::Range(0.0, 1.0));
-  auto* cut_opt = app.add_option("--cut", cut, "--view bottom-cut: fraction of the height removed, in [0, 1)")
-                      ->check(CLI::Range(0.0, 1.0));
+  auto* keep_opt = app.add_option("--keep", keep, "--view seed: fraction of the surface kept")
+                       ->check(tools::inInterval(0, tools::Bound::open, 1, tools::Bound::closed));
+  auto* cut_opt = app.add_option("--cut", cut, "--view bottom-cut: fraction of the height removed")
+                      ->check(tools::inInterval(0, tools::Bound::closed, 1, tools::Bound::open));
   // Outputs.
-  app.add_option("-o,--output", output, "Output PCD file, or - for stdout");
+  app.add_option("OUTPUT", output, "Write the cloud to this PCD file, or - for stdout");
+  app.add_option("-o,--output", output, "Write the cloud to this PCD file, or - for stdout (same as OUTPUT)");
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
-  app.add_option("--truth", truth_path, "Write the true parameters and support plane as JSON to this file "
-                 "(fields model.a, model.epsilon, model.taper, model.center, model.rotation, support_plane)");
+  // --truth: the name this result had before every tool got --json.
+  const tools::JsonResult json(app, "--json,--truth");
   app.add_option("--mesh", mesh_path, "Write the true surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply");
-  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge, in [1, 1024]")
-      ->check(CLI::Range(1, 1024));
+  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge")
+      ->check(tools::countInRange(1, 1024));
   app.add_flag("--mesh-half", mesh_half, "--mesh: only the half omega in [-pi, 0] (model y <= 0), for display");
 
   return tool.run(argc, argv, [&] {
     if (*keep_opt && view_name != "seed") throw tools::usageError("--keep", "only applies to --view seed");
     if (*cut_opt && view_name != "bottom-cut") throw tools::usageError("--cut", "only applies to --view bottom-cut");
-    if (!(keep > 0)) throw tools::usageError("--keep", "must be > 0");
-    if (!(cut < 1)) throw tools::usageError("--cut", "must be < 1");
-    if (truth_path == "-" && output == "-") throw tools::usageError("--truth", "cannot be stdout when the cloud is");
+    json.validate(io::isStdStream(output));
     if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
       throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
 
@@ -142,6 +152,10 @@ int main(int argc, char** argv) {
     options.view = view_name == "seed" ? View::seed_region : view_name == "bottom-cut" ? View::bottom_cut : View::full;
     options.seed_keep_fraction = keep;
     options.bottom_cut_fraction = cut;
+    if (!(options.noise_sigma <= tools::kMaxLength))
+      throw tools::usageError("--noise-rel", "gives a noise sigma of " + tools::readable(options.noise_sigma) +
+                                                 " m, more than " + tools::readable(tools::kMaxLength) + " m");
+    tools::Step sample_step(tool, "sample");
     const SyntheticCloud synthetic = makeSyntheticCloud(sq, options, rng);
 
     pcl::PointCloud<pcl::PointXYZL> cloud;
@@ -155,7 +169,10 @@ int main(int argc, char** argv) {
       cloud.push_back(p);
     }
 
-    nlohmann::json truth = io::makeResult(tool.name(), "(generated)");
+    sample_step.done(std::to_string(cloud.size() - outlier_count) + " surface points + " +
+                     std::to_string(outlier_count) + " outliers");
+
+    nlohmann::json truth = tools::makeGeneratedResult(tool);
     truth["model"] = io::superquadricToJson(sq);
     truth["support_plane"] = io::toJson(synthetic.support_plane);
     truth["seed"] = tool.seed();
@@ -173,12 +190,12 @@ int main(int argc, char** argv) {
       truth["cut_height"] = synthetic.cut_height;
     }
 
+    tools::Step write_step(tool, "write");
     io::writePCD(output, cloud, io::parseEncoding(encoding_name));
-    if (!truth_path.empty() && truth_path != "-") {
-      io::writeFileAtomically(truth_path, [&](std::ostream& os) { io::writeJson(truth, os); });
-    }
     if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(sq, {mesh_resolution, mesh_half}));
-    if (output != "-") io::writeJson(truth, std::cout);
+    json.write(truth, io::isStdStream(output));
+    write_step.done((io::isStdStream(output) ? std::string("<stdout>") : output) +
+                    (mesh_path.empty() ? "" : ", " + mesh_path) + (json.path().empty() ? "" : ", " + json.path()));
 
     std::ostringstream summary;
     summary << cloud.size() - outlier_count << " surface points + " << outlier_count << " outliers (view " << view_name

@@ -53,8 +53,8 @@ awk -v a="$(json "$T/plain.json" .sigma)" 'BEGIN { exit !(a > 0.01) }' || fail "
 # Coloured (Fig. 5) and projected clouds keep every point and field.
 pcd_fit_plane -q --ransac 0.016 --colored "$T/col.pcd" --projected "$T/proj.pcd" --encoding ascii "$T/noisy.pcd" > /dev/null
 expect_contains "$T/col.pcd" "FIELDS x y z label rgb"
-expect_contains "$T/col.pcd" "POINTS 245"
-expect_contains "$T/proj.pcd" "POINTS 245"
+expect_contains "$T/col.pcd" "POINTS 270"   # 245 circle points + 25 outliers added
+expect_contains "$T/proj.pcd" "POINTS 270"
 grep -q "^FIELDS.* u v" "$T/proj.pcd" || grep -q "^FIELDS u v" "$T/proj.pcd" || fail "u v fields missing"
 # Projected points lie in the plane: refitting them gives sigma 0.
 pcd_fit_plane -q "$T/proj.pcd" > "$T/p.json"
@@ -64,7 +64,7 @@ near "$(json "$T/p.json" .sigma)" 0 1e-6
 cmp <(pcd_sample_contour -q --seed 3 --plane-noise 0.005 --outliers 0.1 -) <(pcd_sample_contour -q --seed 3 --plane-noise 0.005 --outliers 0.1 -)
 ! cmp -s <(pcd_sample_contour -q --seed 3 --plane-noise 0.005 -) <(pcd_sample_contour -q --seed 4 --plane-noise 0.005 -) || fail "seed ignored"
 pcd_sample_contour -q --shape triangle --points 100 --outliers 0.2 --truth "$T/truth.json" --encoding ascii - > "$T/labels.pcd"
-[ "$(tail -n 100 "$T/labels.pcd" | grep -c ' 1$')" = 20 ] || fail "20 outliers labelled 1"
+[ "$(tail -n 120 "$T/labels.pcd" | grep -c ' 1$')" = 20 ] || fail "20 outliers (added to the 100 points) labelled 1"
 [ "$(json "$T/truth.json" .outliers)" = 20 ] || fail "truth outliers"
 
 # Scale invariance: the same triangle in millimetres gives the same figures x 1000 (the defaults scale with sigma).

@@ -32,7 +32,7 @@ $S --size 0.04,0.03,0.06 --epsilon 0.2,0.2 --quaternion 0.9,0.1,0.3,0.2 --center
   --noise-rel 0.02 --outliers 0.2 -q -o - | $F -q - > "$T/pipe.json"
 diff <(jq 'del(.fit_ms, .input)' "$T/fit.json") <(jq 'del(.fit_ms, .input)' "$T/pipe.json") || fail "pipe != file"
 
-# Outputs: surface (>= 10000 points), mesh, inliers + outliers partition the input; "-" sends JSON to stderr.
+# Outputs: surface (>= 10000 points), mesh, inliers + outliers partition the input.
 $F -q "$T/box.pcd" --surface "$T/surface.pcd" --mesh "$T/fit.vtk" --inliers "$T/in.pcd" --outliers "$T/out.pcd" \
   --encoding ascii --json "$T/out.json" > "$T/stdout"
 [ ! -s "$T/stdout" ] || fail "--json FILE: nothing on stdout"
@@ -46,7 +46,10 @@ expect_contains "$T/in.pcd" "FIELDS x y z label"   # all input fields kept
 [ "$(awk '/^DATA/ {d = 1; next} d && $4 == 1' "$T/out.pcd" | wc -l)" -ge 30 ] || fail "outliers are not the labelled ones"
 $F -q "$T/box.pcd" --inliers - --encoding ascii > "$T/in_stdout.pcd" 2> "$T/json_err"
 expect_contains "$T/in_stdout.pcd" "POINTS $n_in"
-jq -e '.model.class' "$T/json_err" > /dev/null || fail "JSON not on stderr when a cloud is on stdout"
+# The JSON never goes to stderr (docs/tools.md): with a cloud on stdout, only to --json FILE.
+expect_not_contains "$T/json_err" '"model"'
+$F -q "$T/box.pcd" --inliers - --json "$T/with_cloud.json" > /dev/null
+jq -e '.model.class' "$T/with_cloud.json" > /dev/null || fail "--json FILE with a cloud on stdout"
 $F -q "$T/box.pcd" --surface - --surface-points 12000 --mesh "$T/fit.ply" > "$T/s.pcd" 2> /dev/null
 expect_contains "$T/s.pcd" "POINTS 12000"
 [ -s "$T/fit.ply" ] || fail "no ply mesh"

@@ -13,9 +13,12 @@ expect_contains "$T/err" "200 surface points + 40 outliers"
 $S --random --seed 5 -n 200 --outliers 0.2 | pcd_remove_outliers -q -k 8 -s 1 - - > "$T/cleaned.pcd"
 [ -s "$T/cleaned.pcd" ] || fail "the cloud does not pipe into pcd_remove_outliers"
 
-# A file: the truth JSON on stdout, identical to --truth; the same seed gives the same bytes, another seed not.
-$S --random --seed 5 -n 200 --outliers 0.2 -q -o "$T/a.pcd" --truth "$T/truth.json" > "$T/stdout.json"
+# A file: the truth JSON on stdout, or instead in --truth FILE (the old name of --json); the same seed gives the
+# same bytes, another seed not.
+$S --random --seed 5 -n 200 --outliers 0.2 -q -o "$T/a.pcd" > "$T/stdout.json"
+$S --random --seed 5 -n 200 --outliers 0.2 -q -o "$T/a.pcd" --truth "$T/truth.json" > "$T/stdout2.json"
 cmp "$T/stdout.json" "$T/truth.json" || fail "--truth differs from stdout"
+[ ! -s "$T/stdout2.json" ] || fail "--truth FILE: the JSON goes there instead of stdout"
 json "$T/truth.json" '.model.a | length' > /dev/null
 [ "$(json "$T/truth.json" '.model.rotation | map(length) | join(",")')" = "3,3,3" ] || fail "rotation is not 3x3"
 [ "$(json "$T/truth.json" '.support_plane | length')" = 4 ] || fail "support_plane has 4 numbers"

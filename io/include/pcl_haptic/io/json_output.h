@@ -17,7 +17,7 @@ namespace pcl_haptic {
 namespace io {
 
 /// Version of the JSON schema: bumped when a field changes meaning or disappears.
-constexpr int kJsonSchemaVersion = 1;
+constexpr int kJsonSchemaVersion = 2;
 
 /// The envelope every result starts with: {"tool", "version", "schema", "input", "units": "m"}.
 nlohmann::json makeResult(const std::string& tool, const std::string& input);
