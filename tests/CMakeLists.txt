@@ -51,3 +51,4 @@ target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}
 # The shared option rules, every README/--help example, and the sweep of every tool with one table of bad inputs.
 pcl_haptic_add_e2e(options)
 pcl_haptic_add_e2e(examples)
+pcl_haptic_add_e2e(sweep)

@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
   tools::Tool tool("pcd_fit_plane",
                    "Fit the PCA plane of a cloud (normal = smallest eigenvector, oriented towards the viewpoint) and "
                    "report sigma, the standard deviation of the point-to-plane distances, as JSON on stdout or "
-                   "--json FILE (metres); optionally robust, coloured/projected clouds and an in-plane contour primitive. A "
-                   "summary in millimetres goes to stderr.",
+                   "--json FILE (metres); optionally robust, coloured/projected clouds and an in-plane contour "
+                   "primitive. A summary in millimetres goes to stderr.",
                    "pcd_sample_contour --shape circle --plane-noise 0.005 - | pcd_fit_plane --contour circle "
                    "--colored fig5.pcd -");
   std::string input, colored_path, projected_path, contour, encoding_name = "binary_compressed";

@@ -162,8 +162,9 @@ int main(int argc, char** argv) {
     if (!outliers_path.empty()) io::writePCD(outliers_path, blob, fit.outliers, encoding);
     json.write(result, stdout_outputs > 0);
     std::string written;
-    for (const std::string* path :
-         std::initializer_list<const std::string*>{&surface_path, &mesh_path, &inliers_path, &outliers_path, &json.path()})
+    const std::initializer_list<const std::string*> paths{&surface_path, &mesh_path, &inliers_path, &outliers_path,
+                                                          &json.path()};
+    for (const std::string* path : paths)
       if (!path->empty()) written += (written.empty() ? "" : ", ") + (io::isStdStream(*path) ? "<stdout>" : *path);
     write_step.done(written.empty() ? "JSON to <stdout>" : written);
 

@@ -12,9 +12,9 @@
 int main(int argc, char** argv) {
   using namespace pcl_haptic;
   tools::Tool tool("pcd_remove_outliers",
-                   "Remove outlier points from a PCD cloud (PCL statistical or radius filter); all fields kept. When the "
-                   "cloud goes to a file, a JSON summary goes to stdout (or to --json FILE): points, non_finite, "
-                   "kept, removed, method.",
+                   "Remove outlier points from a PCD cloud (PCL statistical or radius filter); all fields kept. "
+                   "When the cloud goes to a file, a JSON summary goes to stdout (or to --json FILE): points, "
+                   "non_finite, kept, removed, method.",
                    "pcd_sample_contour --shape circle --outliers 0.1 - | pcd_remove_outliers - clean.pcd");
   std::string input, output = "-", removed_path, method = "statistical", encoding_name = "binary_compressed";
   int k = 8, min_neighbors = 2;
@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
     if (!removed_path.empty()) io::writePCD(removed_path, cloud, split.removed, encoding);
     json.write(result, cloud_on_stdout);
     write_step.done((io::isStdStream(output) ? std::string("<stdout>") : output) +
-                    (removed_path.empty() ? "" : ", " + removed_path) + (json.path().empty() ? "" : ", " + json.path()));
+                    (removed_path.empty() ? "" : ", " + removed_path) +
+                    (json.path().empty() ? "" : ", " + json.path()));
     std::ostringstream summary;
     summary << total << " points read, " << split.kept.size() << " kept, " << split.removed.size()
             << " removed as outliers (" << method << "), " << non_finite << " non-finite dropped";

@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
   tools::addVectorOption(app, "--center", center, 3, "Centre of the bounding box, metres (x,y,z)",
                          tools::coordinate());
   tools::addVectorOption(app, "--normal", normal, 3,
-                         "Plane normal (x,y,z, any length); default faces a camera at the origin");
+                         "Plane normal (x,y,z, any length); default faces a camera at the origin",
+                         tools::coordinate());
   app.add_option("--angle", angle_deg, "Rotation of the shape about the normal, degrees")
       ->check(tools::finiteNumber());
   app.add_flag("--random-pose", random_pose,

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
                                          "Orientation roll,pitch,yaw in degrees: R = Rz(yaw) Ry(pitch) Rx(roll); the "
                                          "columns of R are the model axes in the cloud frame");
   auto* quat_opt = tools::addVectorOption(app, "--quaternion", quaternion, 4,
-                                          "Orientation as a quaternion w,x,y,z (normalised)")
+                                          "Orientation as a quaternion w,x,y,z (normalised)", tools::coordinate())
                        ->excludes(rot_opt);
   // Shape, random.
   auto* random_opt = app.add_flag("--random", random,
