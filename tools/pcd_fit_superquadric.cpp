@@ -1,6 +1,8 @@
 // pcd_fit_superquadric: robust superquadric fit of a contact cloud (SuperquadricFitter), as JSON; optional surface
 // samples, mesh, and inlier / outlier clouds.
 #include "fit_quality_report.h"
+#include "options.h"
+#include "steps.h"
 #include "tool.h"
 
 #include "pcl_haptic/fitting/superquadric_fitter.h"
@@ -51,12 +53,11 @@ int main(int argc, char** argv) {
       "class (box, cylinder, sphere, ellipsoid, wedge, other)}, stddev.{a, epsilon, taper, center, rotation "
       "(radians about the model axes)}, points, non_finite, inliers, outliers, rms (radial, metres), threshold "
       "(metres), fit_ms (wall time of the fit alone), quality.{ok, reasons} (whether the fit can be trusted; each "
-      "reason is also a warning on stderr). When a PCD output is '-' (stdout), the JSON goes to stderr "
-      "(or to --json FILE).",
+      "reason is also a warning on stderr). The JSON goes to stdout, or to --json FILE; when a PCD output is '-' "
+      "(stdout), only to --json FILE.",
       "pcd_sample_superquadric --random --seed 3 --noise-rel 0.02 --outliers 0.2 - | pcd_fit_superquadric - "
       "--mesh fit.vtk");
-  std::string input, surface_path, mesh_path, inliers_path, outliers_path, json_path,
-      encoding_name = "binary_compressed";
+  std::string input, surface_path, mesh_path, inliers_path, outliers_path, encoding_name = "binary_compressed";
   double threshold = 0;
   std::vector<double> plane;
   bool no_taper = false, float_on_plane = false;
@@ -70,37 +71,32 @@ int main(int argc, char** argv) {
   app.add_option("--threshold", threshold,
                  "Inlier distance (radial, metres); default 0 = automatic: 3 x the robust sigma (1.4826 x median "
                  "|residual|) of the best start")
-      ->check(CLI::NonNegativeNumber);
-  auto* plane_opt = app.add_option("--support-plane", plane,
-                                   "Table plane a,b,c,d (ax + by + cz + d = 0, normal pointing towards the object): "
-                                   "model z along the normal, yaw-only rotation, the model stands on the plane")
-                        ->delimiter(',')
-                        ->expected(4);
+      ->check(tools::nonNegativeLength());
+  auto* plane_opt = tools::addVectorOption(app, "--support-plane", plane, 4,
+                                           "Table plane a,b,c,d (ax + by + cz + d = 0, normal pointing towards the "
+                                           "object): model z along the normal, yaw-only rotation, the model stands on "
+                                           "the plane");
   app.add_flag("--float", float_on_plane,
                "With --support-plane: only keep the model above the plane instead of standing on it")
       ->needs(plane_opt);
   app.add_flag("--no-taper", no_taper, "Fix the tapering at tx = ty = 0 (11 parameters instead of 13)");
   app.add_option("--surface", surface_path, "Write points sampled on the fitted closed surface to this PCD (or -)")
       ->check(tools::kOutputFileOrStdout);
-  app.add_option("--surface-points", surface_points, "--surface: number of points (>= 10000)")
-      ->check(CLI::Range(std::size_t{10000}, std::size_t{100000000}));
+  app.add_option("--surface-points", surface_points, "--surface: number of points")
+      ->check(tools::countInRange(10000, tools::kMaxGeneratedPoints));
   app.add_option("--mesh", mesh_path, "Write the fitted surface as a triangle mesh, FILE.vtk (pcl_viewer) or FILE.ply")
       ->check(tools::kOutputFileOrStdout);
-  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge, in [1, 1024]")
-      ->check(CLI::Range(1, 1024));
+  app.add_option("--mesh-resolution", mesh_resolution, "--mesh: squares per cube-face edge")
+      ->check(tools::countInRange(1, 1024));
   app.add_option("--inliers", inliers_path, "Write the inlier points (all input fields) to this PCD (or -)")
       ->check(tools::kOutputFileOrStdout);
   app.add_option("--outliers", outliers_path, "Write the outlier points (all input fields) to this PCD (or -)")
       ->check(tools::kOutputFileOrStdout);
-  app.add_option("--json", json_path, "Write the JSON result to this file instead of stdout")
-      ->check(tools::kOutputFileOrStdout);
+  tools::JsonResult json(app);
   app.add_option("--encoding", encoding_name, "Output PCD encoding: ascii, binary, binary_compressed")
       ->check(CLI::IsMember({"ascii", "binary", "binary_compressed"}));
 
   return tool.run(argc, argv, [&] {
-    const int stdout_outputs = (surface_path == "-") + (inliers_path == "-") + (outliers_path == "-");
-    if (stdout_outputs > 1) throw tools::usageError("--surface/--inliers/--outliers", "only one can be stdout (-)");
-    if (json_path == "-") throw tools::usageError("--json", "needs a file name (stdout is the default)");
     if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
       throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
     // Options that would silently do nothing are refused.
@@ -116,8 +112,7 @@ int main(int argc, char** argv) {
     const auto mesh_out = outputs.add("--mesh", mesh_path);
     const auto inliers_out = outputs.add("--inliers", inliers_path);
     const auto outliers_out = outputs.add("--outliers", outliers_path);
-    // Without --json FILE the JSON goes to stdout, or to stderr when a cloud is on stdout.
-    const auto json_out = outputs.add("--json", !json_path.empty() ? json_path : stdout_outputs > 0 ? "" : "-");
+    json.add(outputs);
     outputs.validate();
     SuperquadricFitterOptions options;
     options.fit_taper = !no_taper;
@@ -131,18 +126,22 @@ int main(int argc, char** argv) {
       options.support_plane = p;
     }
 
+    tools::Step read_step(tool, "read");
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
     const std::string name = input == "-" ? "<stdin>" : input;
     // An organised cloud (HEIGHT > 1) is a range image in its sensor's frame: the sensor is at the origin.
     const std::optional<Eigen::Vector3d> sensor =
         blob.height > 1 ? std::optional<Eigen::Vector3d>(Eigen::Vector3d::Zero()) : std::nullopt;
+    const std::size_t total = blob.width * blob.height;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::fromPCLPointCloud2(blob, *cloud);
+    read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");
 
     SuperquadricFit fit;
+    tools::Step fit_step(tool, "fit");
     try {
       SuperquadricFitter<pcl::PointXYZ> fitter(options);
       fitter.setInputCloud(cloud);
@@ -151,7 +150,14 @@ int main(int argc, char** argv) {
       throw std::runtime_error(name + ": " + e.what());
     }
 
-    nlohmann::json result = io::makeResult(tool.name(), name);
+    {
+      std::ostringstream details;
+      details << toString(fit.shape) << ", " << fit.inliers.size() << " inliers, rms " << fit.rms << " m, threshold "
+              << fit.threshold << " m";
+      fit_step.done(details.str());
+    }
+
+    nlohmann::json result = tools::makeResult(tool, input);
     result["model"] = modelJson(fit);
     result["stddev"] = stddevJson(fit);
     result["points"] = cloud->size();
@@ -165,6 +171,7 @@ int main(int argc, char** argv) {
     if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
     result["quality"] = tools::reportQuality(tool, assessSuperquadricFit(*cloud, fit, options.support_plane, sensor));
 
+    tools::Step write_step(tool, "write");
     const auto encoding = io::parseEncoding(encoding_name);
     outputs.write(surface_out, [&](std::ostream& os) {
       std::mt19937 rng(tool.seed());
@@ -179,9 +186,14 @@ int main(int argc, char** argv) {
     });
     outputs.write(inliers_out, [&](std::ostream& os) { io::writePCD(os, blob, fit.inliers, encoding); });
     outputs.write(outliers_out, [&](std::ostream& os) { io::writePCD(os, blob, fit.outliers, encoding); });
-    outputs.write(json_out, [&](std::ostream& os) { io::writeJson(result, os); });
-    if (!outputs.requested(json_out)) io::writeJson(result, std::cerr);
+    json.write(outputs, result);
     outputs.commit();
+    std::string written;
+    const std::initializer_list<const std::string*> paths{&surface_path, &mesh_path, &inliers_path, &outliers_path,
+                                                          &json.path()};
+    for (const std::string* path : paths)
+      if (!path->empty()) written += (written.empty() ? "" : ", ") + (io::isStdStream(*path) ? "<stdout>" : *path);
+    write_step.done(written.empty() ? "JSON to <stdout>" : written);
 
     std::ostringstream summary;
     summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()

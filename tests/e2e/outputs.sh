@@ -54,9 +54,9 @@ for enc in ascii binary binary_compressed; do
   expect_status 1 $S -q --encoding $enc -o - > /dev/full
 done
 # A closed stdout does not swallow an output file (it would be descriptor 1), and nothing on stdout is no failure.
-$R -q box.pcd kept.pcd >&-
+$R -q box.pcd kept.pcd --json summary.json >&-
 head -c 200 kept.pcd | grep -q "^FIELDS x y z label" || fail "kept.pcd is not the cloud"
-rm kept.pcd
+rm kept.pcd summary.json
 
 # --mesh onto a directory, or through a link to a full device.
 expect_exit 1 $F -q box.pcd --mesh dir.vtk
