@@ -4,16 +4,21 @@
 
 #include <gtest/gtest.h>
 #include <pcl/common/io.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <sstream>
+#include <streambuf>
 #include <sys/stat.h>
 #include <thread>
 
@@ -206,7 +211,8 @@ TEST(PCDReader, RefusesFieldsThatShareBytes) {
   // No TYPE line: PCL keeps every field a float, and SIZE 0 puts y on x's bytes (found by the fuzzer: the cloud
   // parsed with y == x, and our own binary writer could not express it).
   const std::string overlapping = "FIELDS x y z\nSIZE 0 4 4\nPOINTS 1\nDATA ascii\n1 2 3\n";
-  EXPECT_NE(errorOf(overlapping).find("fields 'x' and 'y' overlap"), std::string::npos);
+  // Refused at the SIZE line now, before PCL lays the fields out.
+  EXPECT_NE(errorOf(overlapping).find("line 2: SIZE of field 'x' is '0' (expected 1, 2, 4 or 8)"), std::string::npos);
 }
 
 TEST(PCDReader, RefusesHeaderThatContradictsBody) {
@@ -222,12 +228,12 @@ TEST(PCDReader, RefusesAbsurdPointCountWithoutAllocatingIt) {
   std::string huge = kAsciiHeader;
   huge.replace(huge.find("POINTS 3"), 8, "POINTS 2000000000");
   huge.replace(huge.find("WIDTH 3"), 7, "WIDTH 2000000000");
-  EXPECT_NE(errorOf(huge + "1 2 3\n").find("claims 2000000000 points, far more than the input holds"),
+  EXPECT_NE(errorOf(huge + "1 2 3\n").find("claims 2000000000 points of 12 bytes, more than the 4 GiB"),
             std::string::npos);
   // A count beyond any integer type is reported as written, not cast (which was undefined: found by the fuzzer).
   std::string absurd = kAsciiHeader;
   absurd.replace(absurd.find("POINTS 3"), 8, "POINTS 1e300");
-  EXPECT_NE(errorOf(absurd + "1 2 3\n").find("claims 1e+300 points"), std::string::npos);
+  EXPECT_NE(errorOf(absurd + "1 2 3\n").find("POINTS is '1e300' (expected a whole number"), std::string::npos);
 }
 
 TEST(PCDReader, BoundsPCLsAllocationTheWayPCLReadsTheHeader) {
@@ -235,19 +241,19 @@ TEST(PCDReader, BoundsPCLsAllocationTheWayPCLReadsTheHeader) {
   // gigabytes (or read out of bounds) before anything checked the body.
   const std::string body = "DATA ascii\n1 2 3\n";
   // FIELDS without SIZE: PCL assumes 4 bytes per field (found by the fuzzer).
-  EXPECT_NE(errorOf("FIELDS x y z a b c d e\nPOINTS 21474836474\n" + body).find("far more than the input holds"),
+  EXPECT_NE(errorOf("FIELDS x y z a b c d e\nPOINTS 21474836474\n" + body).find("expected a whole number up to 4294967295"),
             std::string::npos);
-  // Keywords match by prefix.
-  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTSX 2000000000\n" + body).find("far more"),
+  // Keywords match by prefix in PCL: here they must match exactly.
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTSX 2000000000\n" + body).find("unknown header keyword 'POINTSX'"),
             std::string::npos);
   // Keywords may not repeat (PCL would take the last POINTS).
   EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nPOINTS 2000000000\n" + body)
                 .find("more than one POINTS"),
             std::string::npos);
   // A negative SIZE wraps PCL's point_step to ~4 GiB, even for one point.
-  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 -9\nTYPE F F F\nPOINTS 1\n" + body).find("negative or invalid SIZE"),
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 -9\nTYPE F F F\nPOINTS 1\n" + body).find("SIZE of field 'z' is '-9'"),
             std::string::npos);
-  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nPOINTS 1\n" + body).find("invalid COUNT"),
+  EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nPOINTS 1\n" + body).find("COUNT of field 'z' is '-1'"),
             std::string::npos);
   // A second FIELDS line with more fields makes PCL index its SIZE table out of bounds.
   EXPECT_NE(errorOf("FIELDS x y z\nSIZE 4 4 4\nFIELDS a b c d e f\nTYPE F F F F F F\nPOINTS 1\n" + body)
@@ -358,4 +364,257 @@ TEST(AtomicWrite, UnwritableDirectoryIsAnError) {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   cloud.push_back({1, 2, 3});
   EXPECT_THROW(pcl_haptic::io::writePCD("/nonexistent/dir/out.pcd", cloud), std::runtime_error);
+}
+
+// ---- Strict reading: a body that does not match its header is refused, naming the line (ASCII) or byte offset ----
+
+namespace {
+
+// kAsciiHeader has 11 lines: its first body row is line 12.
+constexpr int kFirstBodyLine = 12;
+
+std::string withData(const std::string& header, const std::string& kind) {
+  std::string h = header;
+  h.replace(h.find("DATA ascii"), 10, "DATA " + kind);
+  return h;
+}
+
+std::string xyzPCD(PCDEncoding encoding, std::size_t points = 3) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (std::size_t i = 0; i < points; ++i) cloud.push_back(pcl::PointXYZ(0.1f * i, 0.2f, 0.3f));
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  return serialize(blob, encoding);
+}
+
+// Where the body starts: just after the DATA line.
+std::size_t bodyOffset(const std::string& pcd) { return pcd.find('\n', pcd.find("\nDATA ") + 1) + 1; }
+
+void expectRefused(const std::string& bytes, const std::string& expected) {
+  const std::string message = errorOf(bytes);
+  EXPECT_NE(message.find(expected), std::string::npos) << "expected '" << expected << "' in: " << message;
+}
+
+std::string line(int n) { return "input.pcd: line " + std::to_string(n) + ": "; }
+std::string byteOffset(std::size_t offset) { return "input.pcd: byte offset " + std::to_string(offset) + ": "; }
+
+}  // namespace
+
+TEST(StrictBinaryBody, AsciiTextUnderDataBinaryIsRefused) {
+  // Read as floats, this fitted a plane with rms 2.6e-8 m.
+  const std::string header = withData(kAsciiHeader, "binary");
+  const std::string text = "0.01 0.02 0.03\n0.04 0.05 0.06\n0.07 0.08 0.09\n";  // 45 bytes; 3 points need 36
+  expectRefused(header + text, byteOffset(header.size() + 36) + "unexpected data after the binary body");
+  expectRefused(header + text, "looks like ASCII text");
+  expectRefused(header + text.substr(0, 20), byteOffset(header.size()) + "the binary body has 20 bytes, the header's 3 points of 12 bytes need 36");
+}
+
+TEST(StrictBinaryBody, TrailingBytesAreRefused) {
+  const std::string pcd = xyzPCD(PCDEncoding::binary);
+  expectRefused(pcd + "x", byteOffset(pcd.size()) + "unexpected data after the binary body");
+  expectRefused(pcd + "\n", byteOffset(pcd.size()) + "unexpected data after the binary body");
+}
+
+TEST(StrictCompressedBody, JunkAfterTheBlockIsRefused) {
+  const std::string pcd = xyzPCD(PCDEncoding::binary_compressed);
+  expectRefused(pcd + "junk", byteOffset(pcd.size()) + "unexpected data after the compressed block");
+  std::string wrong_size = pcd;
+  wrong_size[bodyOffset(pcd) + 4] = 24;  // the uncompressed size: 24 bytes instead of 36
+  expectRefused(wrong_size, byteOffset(bodyOffset(pcd) + 4) + "the compressed block holds 24 bytes, the header's 3 points of 12 bytes need 36");
+}
+
+TEST_P(EncodingTest, ASecondCloudAfterTheFirstIsAnError) {
+  // cat a.pcd b.pcd | tool -: the second cloud was silently dropped.
+  const std::string pcd = xyzPCD(GetParam());
+  const std::string message = errorOf(pcd + pcd);
+  EXPECT_NE(message.find("a second cloud starts here"), std::string::npos) << message;
+  if (GetParam() == PCDEncoding::ascii) {
+    const int first_line_of_second = static_cast<int>(std::count(pcd.begin(), pcd.end(), '\n')) + 1;
+    EXPECT_NE(message.find(line(first_line_of_second)), std::string::npos) << message;
+  } else {
+    EXPECT_NE(message.find(byteOffset(pcd.size())), std::string::npos) << message;
+  }
+}
+
+TEST(StrictAsciiBody, ANonNumericTokenNamesTheLineAndTheField) {
+  // Silently became 0 before.
+  expectRefused(std::string(kAsciiHeader) + "1 2 3\n1 0 abc\n7 8 9\n",
+                line(kFirstBodyLine + 1) + "'abc' is not a number (field 'z')");
+  expectRefused(std::string(kAsciiHeader) + "1 2 3\n1.5x 0 0\n7 8 9\n", line(kFirstBodyLine + 1) + "'1.5x' is not a number");
+}
+
+TEST(StrictAsciiBody, RowsMustHaveOneValuePerFieldElement) {
+  expectRefused(std::string(kAsciiHeader) + "1 2 3\n1 0\n7 8 9\n",
+                line(kFirstBodyLine + 1) + "expected 3 values (x y z), found 2");
+  expectRefused(std::string(kAsciiHeader) + "1 2 3\n4 5 6 7\n7 8 9\n",
+                line(kFirstBodyLine + 1) + "expected 3 values (x y z), found 4");
+  const std::string counted =
+      "FIELDS x y z normal\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 3\nPOINTS 1\nDATA ascii\n0 0 0 1 0\n";
+  expectRefused(counted, line(7) + "expected 6 values (x y z normal[3]), found 5");
+}
+
+TEST(StrictAsciiBody, RowCountMustBePoints) {
+  expectRefused(std::string(kAsciiHeader) + "1 2 3\n4 5 6\n7 8 9\n1 1 1\n",
+                line(kFirstBodyLine + 3) + "more points than the header's POINTS 3");
+  expectRefused(std::string(kAsciiHeader) + "1 2 3\n4 5 6\n",
+                line(kFirstBodyLine + 2) + "the input ends after 2 of the header's 3 points");
+}
+
+TEST(StrictAsciiBody, ValuesMustFitTheFieldType) {
+  const std::string header =
+      "FIELDS x y z finger time\nSIZE 4 4 4 1 8\nTYPE F F F U F\nCOUNT 1 1 1 1 1\nPOINTS 1\nDATA ascii\n";
+  expectRefused(header + "0 0 0 300 0\n", line(7) + "'300' is out of range for field 'finger' (U1: 0 to 255)");
+  expectRefused(header + "0 0 0 -1 0\n", line(7) + "'-1' is out of range for field 'finger' (U1: 0 to 255)");
+  expectRefused(header + "0 0 0 1.5 0\n", line(7) + "'1.5' is not a whole number (field 'finger')");
+  expectRefused(header + "0 0 0 nan 0\n", line(7) + "'nan' is not a whole number (field 'finger')");
+  expectRefused(header + "1e39 0 0 1 0\n", line(7) + "'1e39' is out of range for field 'x' (F4)");
+  expectRefused(header + "0 0 0 1 1e999\n", line(7) + "'1e999' is out of range for field 'time' (F8)");
+}
+
+TEST(StrictAsciiBody, AcceptsWhatPCLAndOtherWritersWrite) {
+  // NaN and infinities (PCL's "no point"), a leading '+', values too small for the type (rounded to zero, as strtof
+  // does), tabs, CRLF line ends and blank lines.
+  const std::string header =
+      "FIELDS x y z finger time\nSIZE 4 4 4 1 8\nTYPE F F F U F\nCOUNT 1 1 1 1 1\nPOINTS 3\nDATA ascii\n";
+  pcl::PCLPointCloud2 blob;
+  pcl_haptic::io::parsePCD(header + "nan inf -inf 255 4.9406564584124654e-324\r\n\n+1\t-0.5e-1 1e-50 +0 -1e-400\n"
+                                    "1 2 3 7 1e300\n\n",
+                           "mem", blob);
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  pcl::fromPCLPointCloud2(blob, xyz);
+  ASSERT_EQ(xyz.size(), 3u);
+  EXPECT_TRUE(std::isnan(xyz[0].x));
+  EXPECT_EQ(xyz[0].y, std::numeric_limits<float>::infinity());
+  EXPECT_EQ(xyz[1].x, 1.f);
+  EXPECT_EQ(xyz[1].y, -0.05f);
+  EXPECT_EQ(xyz[1].z, 0.f);
+  EXPECT_FALSE(blob.is_dense);
+  std::uint8_t finger = 0;
+  double time = 0;
+  std::memcpy(&finger, blob.data.data() + 12, 1);
+  std::memcpy(&time, blob.data.data() + 13, 8);
+  EXPECT_EQ(finger, 255);
+  EXPECT_EQ(time, 4.9406564584124654e-324);
+  std::memcpy(&time, blob.data.data() + blob.point_step + 13, 8);
+  EXPECT_EQ(time, 0.0);
+}
+
+TEST(StrictHeader, UnknownDataKindIsRefused) {
+  // Read as ASCII before.
+  expectRefused(withData(kAsciiHeader, "lzma") + "1 2 3\n4 5 6\n7 8 9\n",
+                line(11) + "unknown DATA 'lzma' (expected ascii, binary or binary_compressed)");
+}
+
+TEST(StrictHeader, EachLineIsCheckedWithItsNumber) {
+  expectRefused("hello world\n", line(1) + "unknown header keyword 'hello' (not a PCD file?)");
+  // Comments count: the physical line number is the one an editor shows.
+  expectRefused("# a comment\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                line(3) + "SIZE has 2 values, FIELDS names 3 fields");
+  expectRefused("FIELDS x y z\nSIZE 4 4 3\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                line(2) + "SIZE of field 'z' is '3' (expected 1, 2, 4 or 8)");
+  expectRefused("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                line(3) + "field 'z' has TYPE F and SIZE 2 (F takes SIZE 4 or 8)");
+  expectRefused("FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                line(3) + "TYPE of field 'z' is 'Q' (expected F, I, U or B)");
+  expectRefused("FIELDS x y z\nSIZE 4 4 4\nCOUNT 1 1 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                line(3) + "COUNT of field 'z' is '0' (expected a whole number from 1)");
+  expectRefused("FIELDS x y z\nWIDTH three\nPOINTS 3\nDATA ascii\n1 2 3\n",
+                line(2) + "WIDTH is 'three' (expected a whole number up to 4294967295)");
+  expectRefused("FIELDS x y z x\nPOINTS 1\nDATA ascii\n1 2 3 4\n", line(1) + "field 'x' is named twice");
+  expectRefused("FIELDS x y z\nPOINTS 1\nSIZE 4 4 4\nDATA ascii\n1 2 3\n",
+                line(3) + "SIZE after POINTS (the header's lines go VERSION FIELDS SIZE TYPE COUNT WIDTH HEIGHT "
+                          "VIEWPOINT POINTS DATA)");
+  expectRefused("FIELDS x y z\nVIEWPOINT 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                line(2) + "VIEWPOINT has 3 values (expected 7: tx ty tz qw qx qy qz)");
+  expectRefused("FIELDS x y z\nSIZE 4 4 4\nDATA ascii\n", line(3) + "no POINTS line before DATA");
+  expectRefused("FIELDS x y z\nPOINTS 1\n", "no DATA line (truncated header?)");
+}
+
+TEST(StrictHeader, NothingIsReadPastTheHeaderLimit) {
+  // 100 MB of garbage without a newline cost 650 MB before it was refused: the header is capped, and an input that
+  // is not PCD at all is refused at its first line.
+  struct Endless : std::streambuf {  // an endless input of one byte, counting what the reader takes
+    char byte;
+    std::size_t taken = 0;
+    char buffer[4096];
+    explicit Endless(char b) : byte(b) { std::fill(std::begin(buffer), std::end(buffer), b); }
+    int_type underflow() override {
+      taken += sizeof buffer;
+      setg(buffer, buffer, buffer + sizeof buffer);
+      return traits_type::to_int_type(byte);
+    }
+  };
+  auto refusal = [](Endless& endless) -> std::string {
+    std::istream in(&endless);
+    pcl::PCLPointCloud2 blob;
+    try {
+      pcl_haptic::io::readPCD(in, "endless", blob);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  Endless letters('A');  // refused at its first word, which is longer than any keyword
+  EXPECT_NE(refusal(letters).find("endless: line 1: unknown header keyword 'AAAAAAAAAA'"), std::string::npos);
+  EXPECT_LE(letters.taken, 4096u);
+  Endless comment('#');  // an endless comment: refused at the limit
+  EXPECT_NE(refusal(comment).find("endless: the header is longer than 1 MiB"), std::string::npos);
+  EXPECT_LE(comment.taken, pcl_haptic::io::kMaxPCDHeaderBytes + 4096);
+}
+
+TEST(PCLConsole, ReadingPrintsNothingOfPCLsOwn) {
+  // A bad header made a tool print ~70 lines of PCL's before its one error line; a valid empty cloud or a header
+  // without HEIGHT printed PCL warnings too. PCL's verbosity is left as the caller set it.
+  std::string many_short_rows = "FIELDS x y z\nPOINTS 70\nDATA ascii\n";
+  for (int i = 0; i < 70; ++i) many_short_rows += "1 2\n";
+  const std::string bad[] = {many_short_rows, "FIELDS x y z\nSIZE 4 4\nPOINTS 1\nDATA ascii\n1 2 3\n",
+                             withData(kAsciiHeader, "binary") + "1 2 3\n"};
+  const std::string good[] = {"FIELDS x y z\nPOINTS 1\nDATA ascii\n1 2 3\n", xyzPCD(PCDEncoding::binary, 0),
+                              xyzPCD(PCDEncoding::binary_compressed, 0), xyzPCD(PCDEncoding::binary_compressed)};
+  pcl::console::setVerbosityLevel(pcl::console::L_DEBUG);
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  for (const std::string& input : bad) EXPECT_FALSE(errorOf(input).empty());
+  for (const std::string& input : good) EXPECT_EQ(errorOf(input), "");
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(pcl::console::getVerbosityLevel(), pcl::console::L_DEBUG);
+  pcl::console::setVerbosityLevel(pcl::console::L_WARN);
+  EXPECT_EQ(err, "");
+  EXPECT_EQ(out, "");
+}
+
+TEST(StrictBinaryBody, PCLsZeroPaddingIsAcceptedOtherBytesAreNot) {
+  // PCL's PCLPointCloud2 writers (pcl_convert_pcd_ascii_binary, ...) pad a binary file with zeros to the next page.
+  TempDir dir;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::copyPointCloud(randomCloud(4, 9), cloud);
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  const std::string binary = (dir.path / "binary.pcd").string();
+  const std::string compressed = (dir.path / "compressed.pcd").string();
+  pcl::PCDWriter writer;
+  ASSERT_EQ(writer.writeBinary(binary, blob), 0);
+  ASSERT_EQ(writer.writeBinaryCompressed(compressed, blob), 0);
+  for (const std::string& path : {binary, compressed}) {
+    pcl::PointCloud<pcl::PointXYZ> back;
+    pcl_haptic::io::readPCD(path, back);
+    ASSERT_EQ(back.size(), 4u) << path;
+    EXPECT_EQ(back[3].z, cloud[3].z);
+  }
+  EXPECT_GT(fs::file_size(binary), xyzPCD(PCDEncoding::binary, 4).size());  // the padding is there
+  const std::string pcd = xyzPCD(PCDEncoding::binary);
+  EXPECT_EQ(errorOf(pcd + std::string(100, '\0')), "");
+  expectRefused(pcd + std::string(100, '\0') + "x", byteOffset(pcd.size()) + "unexpected data after the binary body");
+  expectRefused(pcd + std::string((64 << 10) + 1, '\0'), byteOffset(pcd.size()) + "unexpected data");
+}
+
+TEST(StrictBinaryBody, AClaimFarBeyondTheInputIsRefusedBeforeAllocatingIt) {
+  // 10^8 points is within the 4 GiB limit, but not in a 6-byte body.
+  std::string header = kAsciiHeader;
+  header.replace(header.find("POINTS 3"), 8, "POINTS 100000000");
+  header.replace(header.find("WIDTH 3"), 7, "WIDTH 100000000");
+  expectRefused(header + "1 2 3\n", "input.pcd: the header claims 100000000 points, far more than the input holds");
+  expectRefused(withData(header, "binary") + "1 2 3\n",
+                "the binary body has 6 bytes, the header's 100000000 points of 12 bytes need 1200000000");
 }

@@ -2,9 +2,13 @@
  * PCD through files and pipes.
  *
  * PCL's own file functions hang on a pipe (loadPCDFile("/dev/stdin")) or throw (savePCDFile("/dev/stdout")).
- * These functions read the whole input into memory and parse it with PCDReader's stream/buffer API, and write
- * through PCDWriter's std::ostream API, so that "-" (stdin/stdout) works like any path. Every failure throws
- * pcl_haptic::io::InputError (or OutputError) whose message names the input and the problem.
+ * These functions read from a stream, so that "-" (stdin/stdout) works like any path, and write through PCDWriter's
+ * std::ostream API. Reading is strict (docs/formats.md lists the rules): the header is checked line by line as it
+ * arrives, and the body must be exactly what the header describes. PCL lays out the fields and decodes binary and
+ * LZF bodies; ASCII bodies are parsed here, value by value, for their line numbers. Every failure throws
+ * pcl_haptic::io::InputError (or OutputError) whose message names the input, the place and the problem, e.g.
+ * "cloud.pcd: line 14: expected 3 values (x y z), found 2" or "<stdin>: byte offset 4144: a second cloud starts
+ * here ...". Reading prints nothing of PCL's own (its verbosity is restored afterwards).
  */
 #pragma once
 
@@ -43,11 +47,21 @@ std::string toString(PCDEncoding encoding);
 /// Largest input accepted (bytes); a PCD whose header promises more data than this is refused before allocating.
 constexpr std::size_t kMaxPCDBytes = std::size_t{4} << 30;
 
-/// Parses a complete PCD held in memory. `name` is used in error messages only.
-/// Checks that the body matches the header (sizes, point count, compressed block) and that x, y, z exist.
+/// Largest header accepted (bytes). Real headers are a few hundred bytes (one line per keyword, one word per field);
+/// the limit stops the reader from buffering an input that is not PCD at all (100 MB without a newline cost 650 MB).
+constexpr std::size_t kMaxPCDHeaderBytes = std::size_t{1} << 20;
+
+/// Parses a complete PCD held in memory: one cloud, nothing after it. `name` is used in error messages only.
+/// Checks the header line by line, that the body matches it exactly (sizes, point count, every ASCII value, the
+/// compressed block) and that x, y, z exist.
 void parsePCD(const std::string& bytes, const std::string& name, pcl::PCLPointCloud2& cloud);
 
-/// Reads a PCD from `source`: a path, or "-" for standard input.
+/// Reads one PCD from a stream, with the checks of parsePCD. The header is read line by line (at most
+/// kMaxPCDHeaderBytes, refused at its first bad line); the body in chunks, never more than the header describes plus
+/// what it takes to tell what follows it.
+void readPCD(std::istream& in, const std::string& name, pcl::PCLPointCloud2& cloud);
+
+/// Reads a PCD from `source`: a path, or "-" for standard input (named "<stdin>" in messages).
 void readPCD(const std::string& source, pcl::PCLPointCloud2& cloud);
 
 /// Reads and converts to a point type. Fields missing from the file are left at their defaults.
