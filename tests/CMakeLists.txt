@@ -33,6 +33,7 @@ endfunction()
 pcl_haptic_add_e2e(remove_outliers)
 pcl_haptic_add_e2e(sample_superquadric)
 pcl_haptic_add_e2e(fit_plane)
+pcl_haptic_add_e2e(read_errors)
 
 if(PCL_HAPTIC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
