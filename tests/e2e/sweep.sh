@@ -98,13 +98,13 @@ INPUT_ROWS=(
   "missing file|-|2|missing.pcd|$I/missing.pcd"
   "empty file|-|1|empty.pcd|$I/empty.pcd"
   "directory as input|-|2|a_directory.pcd|$I/a_directory.pcd"
-  "not a PCD|pcdread|1|not_a_pcd.pcd|$I/not_a_pcd.pcd"
+  "not a PCD|-|1|not_a_pcd.pcd|$I/not_a_pcd.pcd"
   "truncated PCD|-|1|truncated.pcd|$I/truncated.pcd"
   "PCD without z|-|1|no_z.pcd|$I/no_z.pcd"
   "all-NaN cloud|-|0/1|all_nan.pcd|$I/all_nan.pcd"
   "one point|-|0/1|one_point.pcd|$I/one_point.pcd"
   "huge header claim|-|1|huge_claim.pcd|$I/huge_claim.pcd"
-  "binary garbage|pcdread|1|garbage.pcd|$I/garbage.pcd"
+  "binary garbage|-|1|garbage.pcd|$I/garbage.pcd"
 )
 # Output rows, for every option whose --help description starts with "Write": OUTPUT_ROWS are
 # "ROW|KNOWN|EXIT|PREPARE" with @OUT the option's file name (in the row's folder).
@@ -140,7 +140,7 @@ for tool in $TOOLS; do
     done
     ROW="empty stdin" STDIN=/dev/null run_row "$tool" "$(known_for "$tool" "empty stdin" INPUT -)" 1 "<stdin>" -- -
     ROW="garbage on stdin" STDIN="$I/garbage.pcd" \
-      run_row "$tool" "$(known_for "$tool" "garbage on stdin" INPUT pcdread)" 1 "<stdin>" -- -
+      run_row "$tool" "$(known_for "$tool" "garbage on stdin" INPUT -)" 1 "<stdin>" -- -
   fi
 
   # Bad options: an unknown one, and NaN for every number (FLOAT options and vectors of them).
