@@ -5,9 +5,6 @@ set(PCL_HAPTIC_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/io/src/json_output.cpp
   ${PROJECT_SOURCE_DIR}/io/src/mesh_output.cpp
 )
-set(PCL_HAPTIC_FILTER_SOURCES
-  src/filters/outlier_removal.cpp
-)
 set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/superquadric.cpp
   src/geometry/cube_grid.cpp
@@ -38,7 +35,6 @@ install(FILES ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h DESTINATION ${C
 
 add_library(pcl_haptic
   ${PCL_HAPTIC_IO_SOURCES}
-  ${PCL_HAPTIC_FILTER_SOURCES}
   ${PCL_HAPTIC_GEOMETRY_SOURCES}
   ${PCL_HAPTIC_FITTING_SOURCES}
   ${PCL_HAPTIC_SAC_SOURCES}
