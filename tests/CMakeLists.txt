@@ -6,9 +6,7 @@ function(pcl_haptic_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pcl_haptic GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${PCL_HAPTIC_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    PCL_HAPTIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    PCL_HAPTIC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_compile_definitions(${name} PRIVATE PCL_HAPTIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -48,3 +46,6 @@ pcl_haptic_add_e2e(fit_superquadric)
 # White-box test of the refiner's private cost functions.
 pcl_haptic_add_test(test_superquadric_costs test_superquadric_costs.cpp)
 target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}/pcl_haptic/src)
+# Every templated class with PointXYZL / PointNormal, from the library's instantiations and with PCL_NO_PRECOMPILE.
+pcl_haptic_add_test(test_point_types test_point_types.cpp)
+pcl_haptic_add_test(test_point_types_no_precompile test_point_types_no_precompile.cpp)

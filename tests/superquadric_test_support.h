@@ -9,7 +9,7 @@ namespace testing {
 /// An axis-aligned superquadric at the origin with the given semi-axes and shape exponents.
 inline Superquadric shape(const Eigen::Vector3d& size, const Eigen::Vector2d& eps) {
   Superquadric sq;
-  sq.size = size;
+  sq.a = size;
   sq.epsilon = eps;
   return sq;
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <pcl/common/io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -224,13 +225,13 @@ TEST(ContourPipeline, NoiseFreeShapesAreRecoveredExactly) {
     for (int trial = 0; trial < 4; ++trial) {
       ContourSampleOptions o;
       o.shape = shape;
-      o.points = shape == ContourShape::grid ? 1387 : 259;
+      o.points = paperPointCount(shape == ContourShape::grid ? shape : ContourShape::triangle);  // circle: 259 too
       o.pose = randomContourPose(rng());
       o.seed = rng();
       const ContourSample sample = sampleContour(o);
       auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
       pcl::copyPointCloud(sample.cloud, *cloud);
-      PlaneFit<pcl::PointXYZ> fit;
+      PlaneFitter<pcl::PointXYZ> fit;
       fit.setInputCloud(cloud);
       PlaneFitResult plane;
       fit.compute(plane);
@@ -278,14 +279,14 @@ TEST(ContourPipeline, NoisyMeasurementsAreInvariantUnderRigidMotion) {
   for (const auto shape : {ContourShape::circle, ContourShape::triangle, ContourShape::grid}) {
     ContourSampleOptions o;
     o.shape = shape;
-    o.points = shape == ContourShape::grid ? 1387 : 259;
+    o.points = paperPointCount(shape == ContourShape::grid ? shape : ContourShape::triangle);  // circle: 259 too
     o.plane_noise = 0.005;
     o.in_plane_noise = 0.0025;
     o.pose = randomContourPose(rng());
     o.seed = rng();
     const ContourSample base = sampleContour(o);
     auto measure = [&](const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud) {
-      PlaneFit<pcl::PointXYZ> fit;
+      PlaneFitter<pcl::PointXYZ> fit;
       fit.setInputCloud(cloud);
       PlaneFitResult plane;
       fit.compute(plane);
@@ -324,5 +325,41 @@ TEST(ContourPipeline, NoisyMeasurementsAreInvariantUnderRigidMotion) {
         EXPECT_NEAR(got[i], reference[i], shape == ContourShape::triangle ? 5e-4 : 2e-5)
             << toString(shape) << " measure " << i;
     }
+  }
+}
+
+// Contour inliers are cloud indices, as every other index list: with a RANSAC plane the in-plane points are the
+// plane's inliers, and each contour inlier is one of them, a point near the contour in the cloud.
+TEST(ContourPipeline, InliersAreCloudIndices) {
+  for (const auto shape : {ContourShape::circle, ContourShape::triangle, ContourShape::grid}) {
+    ContourSampleOptions o;
+    o.shape = shape;
+    o.points = paperPointCount(shape);
+    o.plane_noise = 0.002;
+    o.outlier_fraction = 0.1;
+    o.pose = randomContourPose(3);
+    const ContourSample sample = sampleContour(o);
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    pcl::copyPointCloud(sample.cloud, *cloud);
+    PlaneFitter<pcl::PointXYZ> fitter;
+    fitter.setInputCloud(cloud);
+    fitter.setRansacDistanceThreshold(0.006);
+    PlaneFitResult plane;
+    fitter.compute(plane);
+    ASSERT_LT(plane.inliers.size(), cloud->size());  // so that positions and cloud indices differ
+    ContourFitOptions options;
+    options.threshold = defaultContourThreshold(plane);
+    const Eigen::Matrix2Xd uv = inPlaneCoordinates(*cloud, plane.inliers, plane);
+    pcl::Indices inliers;
+    if (shape == ContourShape::circle) inliers = fitCircle(uv, options, plane.inliers).inliers;
+    if (shape == ContourShape::triangle) inliers = fitPolygon(uv, 3, options, plane.inliers).inliers;
+    if (shape == ContourShape::grid) inliers = fitGrid(uv, 3, 3, options, plane.inliers).inliers;
+    ASSERT_FALSE(inliers.empty());
+    EXPECT_TRUE(std::is_sorted(inliers.begin(), inliers.end()));
+    EXPECT_TRUE(std::includes(plane.inliers.begin(), plane.inliers.end(), inliers.begin(), inliers.end()));
+    std::size_t contour_points = 0;  // label 0: a contour point, 1: an outlier of the sampler
+    for (const auto i : inliers) contour_points += sample.cloud[i].label == 0;
+    EXPECT_GT(contour_points, 0.95 * inliers.size()) << toString(shape);
+    EXPECT_THROW(fitCircle(uv, options, pcl::Indices(3, 0)), std::invalid_argument);
   }
 }

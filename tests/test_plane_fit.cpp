@@ -17,7 +17,7 @@
 
 namespace {
 
-using pcl_haptic::PlaneFit;
+using pcl_haptic::PlaneFitter;
 using pcl_haptic::PlaneFitError;
 using pcl_haptic::PlaneFitResult;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -39,7 +39,7 @@ Cloud::Ptr planeCloud(const Eigen::Isometry3d& pose, int n, double noise, std::u
 
 PlaneFitResult fit(const Cloud::Ptr& cloud, double ransac = 0.0,
                    const Eigen::Vector3d& viewpoint = Eigen::Vector3d::Zero()) {
-  PlaneFit<pcl::PointXYZ> f;
+  PlaneFitter<pcl::PointXYZ> f;
   f.setInputCloud(cloud);
   f.setRansacDistanceThreshold(ransac);
   f.setViewPoint(viewpoint);
@@ -210,7 +210,7 @@ TEST(PlaneFit, IndicesRestrictTheFit) {
   auto a = planeCloud(pcl_haptic::contourPose({0, 0, 1}, {0, 0, 1}, 0), 50, 0.0, 1);
   auto b = planeCloud(pcl_haptic::contourPose({0, 0, 2}, {1, 0, 1}, 0), 50, 0.0, 2);
   *a += *b;
-  PlaneFit<pcl::PointXYZ> f;
+  PlaneFitter<pcl::PointXYZ> f;
   f.setInputCloud(a);
   auto indices = pcl::make_shared<pcl::Indices>();
   for (int i = 50; i < 100; ++i) indices->push_back(i);
@@ -238,12 +238,12 @@ TEST(PlaneFit, OtherPointTypes) {
       q.z = p.y;
       cloud_i->push_back(q);
     }
-  PlaneFit<pcl::PointNormal> f;
+  PlaneFitter<pcl::PointNormal> f;
   f.setInputCloud(cloud);
   PlaneFitResult r;
   f.compute(r);
   EXPECT_NEAR(r.normal.z(), -1.0, 1e-9);
-  PlaneFit<pcl::PointXYZI> fi;
+  PlaneFitter<pcl::PointXYZI> fi;
   fi.setInputCloud(cloud_i);
   fi.compute(r);
   EXPECT_NEAR(r.normal.y(), -1.0, 1e-9);
@@ -274,7 +274,7 @@ TEST(PlaneFit, BadInputsGiveClearErrors) {
   auto nan = planeCloud(Eigen::Isometry3d::Identity(), 10, 0.0, 1);
   (*nan)[4].y = std::numeric_limits<float>::quiet_NaN();
   expectError(nan, "point 4 is not finite");
-  PlaneFit<pcl::PointXYZ> no_input;
+  PlaneFitter<pcl::PointXYZ> no_input;
   PlaneFitResult r;
   EXPECT_THROW(no_input.compute(r), PlaneFitError);
 }

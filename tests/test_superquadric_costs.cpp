@@ -48,7 +48,7 @@ Evaluation evaluate(const std::vector<Eigen::Vector3d>& points, std::vector<std:
 std::vector<Eigen::Vector3d> noisyCloud(std::mt19937& rng, const Superquadric& truth) {
   SyntheticCloudOptions so;
   so.points = 200;
-  so.noise_sigma = 0.05 * truth.size.mean();
+  so.noise_sigma = 0.05 * truth.a.mean();
   so.outlier_fraction = 0.2;  // residuals far beyond the loss scale
   return makeSyntheticCloud(truth, so, rng).points;
 }
@@ -81,7 +81,7 @@ TEST(SuperquadricCosts, FoldedLossGivesCeresLossCostAndGradientFreePose) {
     const Eigen::Quaterniond q(Eigen::Quaterniond(truth.rotation) *
                                Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())));
     std::vector<std::vector<double>> x = {
-        {truth.size[0] * 1.1, truth.size[1] * 0.9, truth.size[2]},
+        {truth.a[0] * 1.1, truth.a[1] * 0.9, truth.a[2]},
         {std::min(truth.epsilon[0] + 0.1, 2.0), truth.epsilon[1]},
         {0.1, -0.2},
         {truth.center.x() + 0.05, truth.center.y(), truth.center.z() - 0.05},
@@ -96,9 +96,9 @@ TEST(SuperquadricCosts, FoldedLossGivesCeresLossCostAndGradientSupportPose) {
     const Superquadric truth = randomSuperquadric(rng, /*upright=*/true);
     std::vector<Eigen::Vector3d> points = noisyCloud(rng, truth);
     // The support pose works in a plane frame: z is the height above the plane z = -a3 of the truth.
-    for (auto& p : points) p = truth.rotation.transpose() * (p - truth.center) + Eigen::Vector3d(0, 0, truth.size[2]);
+    for (auto& p : points) p = truth.rotation.transpose() * (p - truth.center) + Eigen::Vector3d(0, 0, truth.a[2]);
     std::vector<std::vector<double>> x = {
-        {truth.size[0] * 1.1, truth.size[1] * 0.9, truth.size[2] * 1.05},
+        {truth.a[0] * 1.1, truth.a[1] * 0.9, truth.a[2] * 1.05},
         {truth.epsilon[0], std::max(truth.epsilon[1] - 0.1, 0.1)},
         {-0.1, 0.2},
         {0.05, -0.03},

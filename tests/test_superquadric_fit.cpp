@@ -21,7 +21,7 @@ SyntheticCloud cloudFor(const Superquadric& truth, std::mt19937& rng, double noi
                         View view = View::full, std::size_t n = 300) {
   SyntheticCloudOptions so;
   so.points = n;
-  so.noise_sigma = noise * truth.size.mean();
+  so.noise_sigma = noise * truth.a.mean();
   so.outlier_fraction = outliers;
   so.view = view;
   return makeSyntheticCloud(truth, so, rng);
@@ -33,7 +33,7 @@ TEST(SuperquadricFit, RecoversRandomShapesFromCleanClouds) {
   std::mt19937 rng(21);
   for (int trial = 0; trial < 15; ++trial) {
     const Superquadric truth = randomSuperquadric(rng);
-    const SuperquadricFit fit = fitSuperquadric(cloudFor(truth, rng, 0, 0).points, {});
+    const SuperquadricFitResult fit = fitSuperquadric(cloudFor(truth, rng, 0, 0).points, {});
     EXPECT_LT(chamferScore(fit.model, truth, 2000), 0.05) << "trial " << trial;
     EXPECT_TRUE(fit.model.isValid());
     EXPECT_TRUE(fit.has_stddev);
@@ -46,7 +46,7 @@ TEST(SuperquadricFit, SameSurfaceUnderRigidTransformsAndScaling) {
   for (int trial = 0; trial < 4; ++trial) {
     const Superquadric truth = randomSuperquadric(rng);
     const SyntheticCloud cloud = cloudFor(truth, rng, 0.02, 0.2);
-    const SuperquadricFit reference = fitSuperquadric(cloud.points, {});
+    const SuperquadricFitResult reference = fitSuperquadric(cloud.points, {});
     for (int k = 0; k < 3; ++k) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.linear() = randomRotation(rng);
@@ -54,7 +54,7 @@ TEST(SuperquadricFit, SameSurfaceUnderRigidTransformsAndScaling) {
       const double scale = k == 2 ? 1000.0 : 1.0;  // the third one in millimetres
       std::vector<Eigen::Vector3d> moved;
       for (const auto& p : cloud.points) moved.push_back(scale * (T * p));
-      const SuperquadricFit fit = fitSuperquadric(moved, {});
+      const SuperquadricFitResult fit = fitSuperquadric(moved, {});
       const Superquadric back = fit.model.scaled(1.0 / scale).transformed(T.inverse());
       EXPECT_LT(chamferScore(back, reference.model, 2000), 0.01) << "trial " << trial << " transform " << k;
       EXPECT_NEAR(double(fit.inliers.size()), double(reference.inliers.size()), 3.0);
@@ -69,7 +69,7 @@ TEST(SuperquadricFit, RejectsOutliers) {
   for (int trial = 0; trial < 10; ++trial) {
     const Superquadric truth = randomSuperquadric(rng);
     const SyntheticCloud cloud = cloudFor(truth, rng, 0.02, 0.2);
-    const SuperquadricFit fit = fitSuperquadric(cloud.points, {});
+    const SuperquadricFitResult fit = fitSuperquadric(cloud.points, {});
     const bool success = chamferScore(fit.model, truth, 2000) < 0.05;
     ok += success;
     EXPECT_EQ(fit.inliers.size() + fit.outliers.size(), cloud.points.size());
@@ -84,7 +84,7 @@ TEST(SuperquadricFit, RejectsOutliers) {
   }
   EXPECT_GE(ok, 8);
   // Plain least squares on the same kind of cloud is pulled away: the consensus matters.
-  SuperquadricFitterOptions plain;
+  SuperquadricFitOptions plain;
   plain.reject_outliers = false;
   int plain_ok = 0;
   for (int trial = 0; trial < 10; ++trial) {
@@ -119,9 +119,9 @@ TEST(SuperquadricFit, SupportPlaneModelNeverBelowTheTable) {
     truth = truth.transformed(T);
     const Eigen::Vector3d n = T.linear() * cloud.support_plane.head<3>();
     const Eigen::Vector4d plane(n.x(), n.y(), n.z(), cloud.support_plane[3] - n.dot(T.translation()));
-    SuperquadricFitterOptions options;
+    SuperquadricFitOptions options;
     options.support_plane = plane;
-    const SuperquadricFit fit = fitSuperquadric(cloud.points, options);
+    const SuperquadricFitResult fit = fitSuperquadric(cloud.points, options);
     ok += chamferScore(fit.model, truth, 2000) < 0.05;
     EXPECT_NEAR(fit.model.rotation.col(2).dot(n), 1.0, 1e-9);
     const double lowest = n.dot(extremeSurfacePoint(fit.model, -n)) + plane[3];
@@ -156,16 +156,16 @@ TEST(SuperquadricFit, RefusesDegenerateInput) {
   } catch (const FitError& e) {
     EXPECT_NE(std::string(e.what()).find("coplanar"), std::string::npos);
   }
-  SuperquadricFitterOptions bad;
+  SuperquadricFitOptions bad;
   bad.threshold = -1;
   EXPECT_THROW(fitSuperquadric(sampleSurface(sq, 100, rng), bad), std::invalid_argument);
 }
 
 TEST(SuperquadricFit, ShapeClassRule) {
   Superquadric s;
-  s.size = {1, 1.05, 0.95};
+  s.a = {1, 1.05, 0.95};
   EXPECT_EQ(classifySuperquadric(s), ShapeClass::sphere);
-  s.size = {1, 2, 3};
+  s.a = {1, 2, 3};
   EXPECT_EQ(classifySuperquadric(s), ShapeClass::ellipsoid);
   s.epsilon = {0.1, 0.1};
   EXPECT_EQ(classifySuperquadric(s), ShapeClass::box);
@@ -180,7 +180,7 @@ TEST(SuperquadricFit, ShapeClassRule) {
   // A fitted box is called a box.
   std::mt19937 rng(2);
   Superquadric box;
-  box.size = {0.1, 0.05, 0.03};
+  box.a = {0.1, 0.05, 0.03};
   box.epsilon = {0.1, 0.1};
   box.rotation = randomRotation(rng);
   EXPECT_EQ(fitSuperquadric(cloudFor(box, rng, 0.005, 0).points, {}).shape, ShapeClass::box);
@@ -189,18 +189,18 @@ TEST(SuperquadricFit, ShapeClassRule) {
 TEST(SuperquadricFit, StandardDeviationsShrinkWithMorePointsAndLessNoise) {
   std::mt19937 rng(6);
   Superquadric truth;
-  truth.size = {1, 1.4, 2};
+  truth.a = {1, 1.4, 2};
   truth.epsilon = {0.4, 0.9};
   truth.rotation = randomRotation(rng);
   auto sd = [&](double noise, std::size_t n) {
-    const SuperquadricFit fit = fitSuperquadric(cloudFor(truth, rng, noise, 0.1, View::full, n).points, {});
+    const SuperquadricFitResult fit = fitSuperquadric(cloudFor(truth, rng, noise, 0.1, View::full, n).points, {});
     EXPECT_TRUE(fit.has_stddev);
     return fit.stddev;
   };
   const SuperquadricStdDev base = sd(0.02, 300), more = sd(0.02, 4800), quieter = sd(0.002, 300);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_LT(more.size[i], base.size[i] / 2);
-    EXPECT_LT(quieter.size[i], base.size[i] / 4);
+    EXPECT_LT(more.a[i], base.a[i] / 2);
+    EXPECT_LT(quieter.a[i], base.a[i] / 4);
     EXPECT_LT(more.center[i], base.center[i] / 2);
   }
 }
@@ -208,7 +208,7 @@ TEST(SuperquadricFit, StandardDeviationsShrinkWithMorePointsAndLessNoise) {
 TEST(SuperquadricFitter, PclStyleClassWithIndices) {
   std::mt19937 rng(4);
   Superquadric truth;
-  truth.size = {0.05, 0.04, 0.08};
+  truth.a = {0.05, 0.04, 0.08};
   truth.epsilon = {0.3, 1.0};
   truth.center = {0.2, 0.1, 0.5};
   const SyntheticCloud synthetic = cloudFor(truth, rng, 0.01, 0.2);
@@ -230,10 +230,11 @@ TEST(SuperquadricFitter, PclStyleClassWithIndices) {
   SuperquadricFitter<pcl::PointXYZI> fitter;
   fitter.setInputCloud(cloud);
   fitter.setIndices(indices);
-  const SuperquadricFit fit = fitter.fit();
+  SuperquadricFitResult fit;
+  fitter.compute(fit);
   EXPECT_LT(chamferScore(fit.model, truth, 2000), 0.05);
   for (const auto i : fit.inliers) EXPECT_GE(i, 50);
   EXPECT_EQ(fit.inliers.size() + fit.outliers.size(), indices->size());
   SuperquadricFitter<pcl::PointXYZ> empty;
-  EXPECT_THROW(empty.fit(), FitError);
+  EXPECT_THROW(empty.compute(fit), SuperquadricFitError);
 }

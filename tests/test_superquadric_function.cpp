@@ -16,7 +16,7 @@ Superquadric randomSuperquadric(std::mt19937& rng, bool with_taper) {
   std::uniform_real_distribution<double> size(0.5, 2.5), eps(pcl_haptic::kMinEpsilon, 2.0), t(-0.8, 0.8),
       c(-3, 3);
   Superquadric sq;
-  sq.size = {size(rng), size(rng), size(rng)};
+  sq.a = {size(rng), size(rng), size(rng)};
   sq.epsilon = {eps(rng), eps(rng)};
   if (with_taper) sq.taper = {t(rng), t(rng)};
   sq.center = {c(rng), c(rng), c(rng)};
@@ -58,7 +58,7 @@ TEST(SuperquadricFunction, SignedDistanceTellsInsideFromOutside) {
 
 TEST(SuperquadricFunction, CentreIsFinite) {
   Superquadric sq;
-  sq.size = {1, 2, 3};
+  sq.a = {1, 2, 3};
   sq.epsilon = {0.1, 0.1};
   const double d = sq.signedRadialDistance(sq.center);
   EXPECT_TRUE(std::isfinite(d));

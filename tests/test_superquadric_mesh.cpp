@@ -44,7 +44,7 @@ double enclosedVolume(const pcl::PolygonMesh& mesh, const Eigen::Vector3d& origi
 /// 2 a1 a2 a3 eps1 eps2 B(eps1/2 + 1, eps1) B(eps2/2, eps2/2) (Jaklic, Leonardis, Solina 2000).
 double analyticVolume(const Superquadric& sq) {
   const double e1 = sq.epsilon[0], e2 = sq.epsilon[1];
-  return 2 * sq.size.prod() * e1 * e2 * std::beta(e1 / 2 + 1, e1) * std::beta(e2 / 2, e2 / 2);
+  return 2 * sq.a.prod() * e1 * e2 * std::beta(e1 / 2 + 1, e1) * std::beta(e2 / 2, e2 / 2);
 }
 
 /// Directed edge -> how often it occurs.
@@ -58,7 +58,7 @@ std::map<std::pair<int, int>, int> directedEdges(const pcl::PolygonMesh& mesh) {
 
 Superquadric shape(Eigen::Vector3d size, Eigen::Vector2d eps) {
   Superquadric sq;
-  sq.size = size;
+  sq.a = size;
   sq.epsilon = eps;
   return sq;
 }

@@ -16,9 +16,9 @@ namespace {
 Superquadric perturbed(const Superquadric& truth, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   Superquadric s = truth;
-  for (int i = 0; i < 3; ++i) s.size[i] *= 1 + 0.1 * u(rng);
+  for (int i = 0; i < 3; ++i) s.a[i] *= 1 + 0.1 * u(rng);
   for (int i = 0; i < 2; ++i) s.epsilon[i] = std::clamp(s.epsilon[i] + 0.1 * u(rng), kMinEpsilon, kMaxEpsilon);
-  s.center += 0.05 * truth.size.mean() * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  s.center += 0.05 * truth.a.mean() * Eigen::Vector3d(u(rng), u(rng), u(rng));
   s.rotation = s.rotation * Eigen::AngleAxisd(0.1, Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized());
   return s;
 }
@@ -33,7 +33,7 @@ TEST(SuperquadricRefiner, RecoversRandomParametersFromCleanClouds) {
     const auto points = sampleSurface(truth, 300, rng);
     SuperquadricRefinerOptions options;
     options.fit_taper = trial % 2 == 1;
-    const SuperquadricRefinement r = SuperquadricRefiner(options).refine(points, perturbed(truth, rng));
+    const SuperquadricRefinementResult r = SuperquadricRefiner(options).refine(points, perturbed(truth, rng));
     EXPECT_LT(r.rms, 1e-3 * truth.largestSemiAxis()) << "trial " << trial;
     for (const auto& p : points) ASSERT_NEAR(r.model.signedRadialDistance(p), 0, 5e-3 * truth.largestSemiAxis());
   }
@@ -49,8 +49,8 @@ TEST(SuperquadricRefiner, SameResultInMillimetresAndMetres) {
   std::vector<Eigen::Vector3d> mm = points;
   for (auto& p : mm) p *= 1000;
   const SuperquadricRefiner refiner;
-  const SuperquadricRefinement m = refiner.refine(points, start), k = refiner.refine(mm, start.scaled(1000));
-  EXPECT_TRUE(k.model.size.isApprox(m.model.size * 1000, 1e-5));
+  const SuperquadricRefinementResult m = refiner.refine(points, start), k = refiner.refine(mm, start.scaled(1000));
+  EXPECT_TRUE(k.model.a.isApprox(m.model.a * 1000, 1e-5));
   EXPECT_TRUE(k.model.epsilon.isApprox(m.model.epsilon, 1e-5));
   EXPECT_TRUE(k.model.center.isApprox(m.model.center * 1000, 1e-5));
   EXPECT_NEAR(k.rms, m.rms * 1000, 1e-5 * k.rms);
@@ -59,7 +59,7 @@ TEST(SuperquadricRefiner, SameResultInMillimetresAndMetres) {
 TEST(SuperquadricRefiner, RobustLossIgnoresOutliers) {
   std::mt19937 rng(8);
   Superquadric truth;
-  truth.size = {1, 1.5, 2};
+  truth.a = {1, 1.5, 2};
   truth.epsilon = {0.6, 1.2};
   SyntheticCloudOptions so;
   so.points = 300;
@@ -72,8 +72,8 @@ TEST(SuperquadricRefiner, RobustLossIgnoresOutliers) {
   const Superquadric start = perturbed(truth, rng);
   const Superquadric p = SuperquadricRefiner(plain).refine(cloud.points, start).model;
   const Superquadric r = SuperquadricRefiner(robust).refine(cloud.points, start).model;
-  EXPECT_LT((r.size - truth.size).norm(), 0.02);
-  EXPECT_GT((p.size - truth.size).norm(), 0.05);  // without the loss the outliers pull the fit
+  EXPECT_LT((r.a - truth.a).norm(), 0.02);
+  EXPECT_GT((p.a - truth.a).norm(), 0.05);  // without the loss the outliers pull the fit
 }
 
 TEST(SuperquadricRefiner, SupportPlaneKeepsTheModelOnTheTable) {
@@ -82,7 +82,7 @@ TEST(SuperquadricRefiner, SupportPlaneKeepsTheModelOnTheTable) {
     Superquadric truth = randomSuperquadric(rng, true);
     SyntheticCloudOptions so;
     so.view = SyntheticCloudOptions::View::bottom_cut;
-    so.noise_sigma = 0.02 * truth.size.mean();
+    so.noise_sigma = 0.02 * truth.a.mean();
     const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
     for (bool rest : {true, false}) {
       SuperquadricRefinerOptions options;
@@ -105,7 +105,7 @@ TEST(SuperquadricRefiner, SupportPlaneKeepsTheModelOnTheTable) {
 TEST(SuperquadricRefiner, StandardDeviationsShrinkWithMorePointsAndLessNoise) {
   std::mt19937 rng(2);
   Superquadric truth;
-  truth.size = {1, 1.5, 2};
+  truth.a = {1, 1.5, 2};
   truth.epsilon = {0.5, 0.8};
   truth.rotation = randomRotation(rng);
   auto sdFor = [&](std::size_t n, double sigma) {
@@ -115,16 +115,16 @@ TEST(SuperquadricRefiner, StandardDeviationsShrinkWithMorePointsAndLessNoise) {
     const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
     SuperquadricRefinerOptions options;
     options.compute_stddev = true;
-    const SuperquadricRefinement r = SuperquadricRefiner(options).refine(cloud.points, truth);
+    const SuperquadricRefinementResult r = SuperquadricRefiner(options).refine(cloud.points, truth);
     EXPECT_TRUE(r.has_stddev);
-    EXPECT_TRUE((r.stddev.size.array() > 0).all());
+    EXPECT_TRUE((r.stddev.a.array() > 0).all());
     return r.stddev;
   };
   const SuperquadricStdDev few = sdFor(200, 0.02), many = sdFor(3200, 0.02), quiet = sdFor(200, 0.002);
   // sigma / sqrt(n): 16x the points is about 4x smaller; 10x less noise about 10x smaller.
   for (int i = 0; i < 3; ++i) {
-    EXPECT_LT(many.size[i], few.size[i] / 2.5);
-    EXPECT_LT(quiet.size[i], few.size[i] / 5);
+    EXPECT_LT(many.a[i], few.a[i] / 2.5);
+    EXPECT_LT(quiet.a[i], few.a[i] / 5);
     EXPECT_LT(many.center[i], few.center[i] / 2.5);
     EXPECT_LT(many.rotation[i], few.rotation[i] / 2.5);
   }
@@ -137,8 +137,8 @@ TEST(SuperquadricRefiner, StandardDeviationsShrinkWithMorePointsAndLessNoise) {
   SuperquadricRefinerOptions options;
   options.compute_stddev = true;
   options.fit_taper = false;
-  const SuperquadricRefinement r = SuperquadricRefiner(options).refine(cloud.points, truth);
-  for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(r.model.size[i] - truth.size[i]), 5 * r.stddev.size[i] + 1e-4);
+  const SuperquadricRefinementResult r = SuperquadricRefiner(options).refine(cloud.points, truth);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(r.model.a[i] - truth.a[i]), 5 * r.stddev.a[i] + 1e-4);
 }
 
 TEST(SuperquadricRefiner, RejectsBadInput) {

@@ -21,7 +21,7 @@ namespace {
 
 Superquadric truthShape() {
   Superquadric sq;
-  sq.size = {0.06, 0.04, 0.09};
+  sq.a = {0.06, 0.04, 0.09};
   sq.epsilon = {0.5, 0.8};
   sq.center = {0.3, -0.2, 0.1};
   sq.rotation = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
@@ -76,7 +76,7 @@ TEST(SampleConsensusModelSuperquadric, Contract) {
   EXPECT_EQ(model.getSampleSize(), Model::kSampleSize);
   EXPECT_EQ(model.getModelSize(), 14u);
   EXPECT_EQ(model.getClassName(), "SampleConsensusModelSuperquadric");
-  EXPECT_EQ(model.getModelType(), pcl::SACMODEL_TORUS);
+  EXPECT_EQ(model.getModelType(), SACMODEL_SUPERQUADRIC);
   // The (cloud, indices, random) constructor sets the same fields (SACSegmentation uses it).
   pcl::Indices some(100);
   std::iota(some.begin(), some.end(), 0);
@@ -88,7 +88,7 @@ TEST(SampleConsensusModelSuperquadric, Contract) {
   // Coefficients round trip, and validity.
   const Eigen::VectorXf c = superquadricToCoefficients(truth);
   const Superquadric back = superquadricFromCoefficients(c);
-  EXPECT_TRUE(back.size.isApprox(truth.size, 1e-6));
+  EXPECT_TRUE(back.a.isApprox(truth.a, 1e-6));
   EXPECT_TRUE(back.rotation.isApprox(truth.rotation, 1e-6));
   std::vector<double> distances;
   model.getDistancesToModel(c, distances);
@@ -150,4 +150,18 @@ TEST(SampleConsensusModelSuperquadric, LeastMedianSquares) {
 }
 TEST(SampleConsensusModelSuperquadric, ProgressiveSampleConsensus) {
   expectRecovers<pcl::ProgressiveSampleConsensus<pcl::PointXYZ>>("PROSAC");
+}
+
+// The model type is none of PCL's model types (SACMODEL_TORUS, which it used to return, is a PCL model from 1.15), and
+// the minimal sample is what the sample fit needs; the estimators above run with it unchanged.
+TEST(SampleConsensusModelSuperquadric, ModelTypeIsNoneOfPcls) {
+  for (int type = pcl::SACMODEL_PLANE; type <= pcl::SACMODEL_ELLIPSE3D; ++type)
+    EXPECT_NE(static_cast<int>(SACMODEL_SUPERQUADRIC), type);
+  const auto cloud = makeCloud(truthShape(), 1);
+  Model::Ptr model(new Model(cloud));
+  EXPECT_EQ(model->getModelType(), SACMODEL_SUPERQUADRIC);
+  EXPECT_EQ(Model::kSampleSize, kMinSuperquadricFitPoints);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, 0.002);
+  ransac.setMaxIterations(100);
+  EXPECT_TRUE(ransac.computeModel());
 }

@@ -167,7 +167,7 @@ TEST(SuperquadricSampling, ExtremeSurfacePointIsTheSupportPoint) {
     EXPECT_LE(lowest.z(), dense_min + 1e-9) << "trial " << trial;
     EXPECT_GT(lowest.z(), dense_min - 0.05 * sq.largestSemiAxis()) << "trial " << trial;
     if (trial % 2 == 0) {
-      EXPECT_NEAR(lowest.z(), sq.center.z() - sq.size.z(), 1e-9) << "upright: the pole";
+      EXPECT_NEAR(lowest.z(), sq.center.z() - sq.a.z(), 1e-9) << "upright: the pole";
     }
   }
 }

@@ -56,7 +56,7 @@ TEST(SurfaceDistance, SuperquadricSymmetriesScoreNearZero) {
     const Superquadric sq = randomSuperquadric(rng, false, false);
     // a1 <-> a2 with a quarter turn about the model z axis.
     Superquadric swapped = sq;
-    swapped.size = {sq.size[1], sq.size[0], sq.size[2]};
+    swapped.a = {sq.a[1], sq.a[0], sq.a[2]};
     swapped.rotation = sq.rotation * rotZ(90);
     EXPECT_LT(chamferScore(swapped, sq), 5e-3) << "trial " << trial;
     // Half turns about any model axis; about x (or y) they flip z, so the tapering changes sign.
@@ -70,7 +70,7 @@ TEST(SurfaceDistance, SuperquadricSymmetriesScoreNearZero) {
     Superquadric round = sq;
     round.epsilon[1] = round.epsilon[0];
     Superquadric permuted = round;
-    permuted.size = {round.size[2], round.size[1], round.size[0]};
+    permuted.a = {round.a[2], round.a[1], round.a[0]};
     permuted.rotation = round.rotation * rotY(90);
     EXPECT_LT(chamferScore(permuted, round), 5e-3) << "trial " << trial;
     // ... and the test can fail: the same permutation without equal exponents is a different shape.
@@ -104,7 +104,7 @@ TEST(SurfaceDistance, InvariantToRigidTransformsAndScale) {
   for (int trial = 0; trial < 10; ++trial) {
     const Superquadric truth = randomSuperquadric(rng, false, true);
     Superquadric fitted = truth;
-    fitted.size *= 1.05;
+    fitted.a *= 1.05;
     fitted.epsilon = fitted.epsilon.cwiseMin(1.9) + Eigen::Vector2d(0.1, 0.05);
     fitted.center = {0.05, -0.02, 0.03};
     const double score = chamferScore(fitted, truth);
@@ -122,7 +122,7 @@ TEST(SurfaceDistance, InvariantToRigidTransformsAndScale) {
 
 TEST(SurfaceDistance, RejectsInvalidInput) {
   Superquadric ok, bad;
-  bad.size = {1, -1, 1};
+  bad.a = {1, -1, 1};
   EXPECT_THROW(chamferScore(bad, ok), std::invalid_argument);
   EXPECT_THROW(chamferScore(ok, bad), std::invalid_argument);
   EXPECT_THROW(chamferScore(ok, ok, 0), std::invalid_argument);

@@ -58,7 +58,7 @@ TEST(SyntheticCloud, CountsAndOutliersInTheEnlargedBox) {
 TEST(SyntheticCloud, NoiseHasTheRequestedSigma) {
   std::mt19937 rng(2);
   Superquadric sphere;
-  sphere.size = {1, 1, 1};
+  sphere.a = {1, 1, 1};
   SyntheticCloudOptions o;
   o.points = 20000;
   o.noise_sigma = 0.01;
@@ -123,7 +123,7 @@ TEST(SyntheticCloud, BottomCutRemovesExactlyTheLowestFractionOfTheHeight) {
     EXPECT_NEAR(-c.support_plane[3], lo, 0.01 * height);
     EXPECT_LE(-c.support_plane[3], lo + 1e-9);
     if (trial % 2 == 0) {
-      EXPECT_NEAR(-c.support_plane[3], truth.center.z() - truth.size.z(), 1e-9);
+      EXPECT_NEAR(-c.support_plane[3], truth.center.z() - truth.a.z(), 1e-9);
     }
   }
 }
@@ -145,7 +145,7 @@ TEST(SyntheticCloud, DeterministicPerSeed) {
   EXPECT_NE(ca.points, cc.points);
   std::mt19937 r1(6), r2(6);
   const Superquadric s1 = randomSuperquadric(r1), s2 = randomSuperquadric(r2);
-  EXPECT_EQ(s1.size, s2.size);
+  EXPECT_EQ(s1.a, s2.a);
   EXPECT_EQ(s1.rotation, s2.rotation);
 }
 
@@ -156,7 +156,7 @@ TEST(SyntheticCloud, RandomSuperquadricFollowsTheProtocol) {
     const bool upright = i % 2 == 0, taper = i % 3 == 0;
     const Superquadric sq = randomSuperquadric(rng, upright, taper);
     ASSERT_TRUE(sq.isValid());
-    EXPECT_TRUE((sq.size.array() >= 0.5).all() && (sq.size.array() <= 2.5).all());
+    EXPECT_TRUE((sq.a.array() >= 0.5).all() && (sq.a.array() <= 2.5).all());
     eps_lo = eps_lo.cwiseMin(sq.epsilon);
     eps_hi = eps_hi.cwiseMax(sq.epsilon);
     EXPECT_EQ(sq.center, Eigen::Vector3d::Zero());

@@ -1,6 +1,7 @@
 // pcd_fit_plane: the paper's PCA plane and sigma, optionally robust (RANSAC), Fig. 5 colouring, in-plane contours.
 #include "tool.h"
 
+#include "pcl_haptic/common/pcl_console.h"
 #include "pcl_haptic/fitting/contour_fit.h"
 #include "pcl_haptic/fitting/plane_fit.h"
 #include "pcl_haptic/fitting/plane_fit_clouds.h"
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
       throw tools::usageError("--colored/--projected", "need a file: stdout carries the JSON result");
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
-    const std::string name = io::isStdStream(input) ? "<stdin>" : input;
+    const std::string name = io::displayName(input);
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points dropped");
     // PCL 1.13's fromPCLPointCloud2 indexes element 0 of an empty cloud (UBSan): say what is wrong first.
@@ -93,7 +94,7 @@ int main(int argc, char** argv) {
     auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     pcl::fromPCLPointCloud2(blob, *cloud);
 
-    PlaneFit<pcl::PointXYZ> fit;
+    PlaneFitter<pcl::PointXYZ> fit;
     fit.setInputCloud(cloud);
     fit.setViewPoint({viewpoint[0], viewpoint[1], viewpoint[2]});
     fit.setRansacDistanceThreshold(ransac);
@@ -132,9 +133,11 @@ int main(int argc, char** argv) {
       options.threshold = contour_threshold > 0 ? contour_threshold : defaultContourThreshold(plane);
       const Eigen::Matrix2Xd uv = inPlaneCoordinates(*cloud, plane.inliers, plane);
       nlohmann::json c = {{"shape", contour}, {"threshold", options.threshold}, {"points", uv.cols()}};
+      // The fits try hypotheses that may find no line, which PCL logs as errors; a ContourFitError says what failed.
+      const ScopedPclVerbosity quiet(pcl::console::L_ALWAYS);
       try {
         if (contour == "circle") {
-          const CircleContour circle = fitCircle(uv, options);
+          const CircleContour circle = fitCircle(uv, options, plane.inliers);
           c["center"] = io::toJson(plane.fromPlane(circle.center));
           c["center_uv"] = io::toJson(circle.center);
           c["radius"] = circle.radius;
@@ -144,7 +147,7 @@ int main(int argc, char** argv) {
           tool.info("circle: radius " + mm(circle.radius) + " mm, radial RMS " + mm(circle.rms) + " mm, " +
                     std::to_string(circle.inliers.size()) + " inliers");
         } else if (contour == "polygon") {
-          const PolygonContour polygon = fitPolygon(uv, sides, options);
+          const PolygonContour polygon = fitPolygon(uv, sides, options, plane.inliers);
           c["sides"] = sides;
           c["vertices"] = points3d(polygon.vertices, plane);
           c["vertices_uv"] = points2d(polygon.vertices);
@@ -158,7 +161,7 @@ int main(int argc, char** argv) {
           tool.info("polygon: sides " + joinMm(polygon.side_lengths) + " mm, angles " + angles.str() +
                     " deg, RMS " + mm(polygon.rms) + " mm");
         } else {
-          const GridContour grid = fitGrid(uv, cells[0], cells[1], options);
+          const GridContour grid = fitGrid(uv, cells[0], cells[1], options, plane.inliers);
           const std::vector<Eigen::Vector2d> corners(grid.corners.begin(), grid.corners.end());
           const Eigen::Vector3d origin = plane.fromPlane(Eigen::Vector2d::Zero());
           c["cells"] = {grid.rows, grid.cols};

@@ -2,6 +2,7 @@
 // samples, mesh, and inlier / outlier clouds.
 #include "tool.h"
 
+#include "pcl_haptic/common/point_adapter.h"
 #include "pcl_haptic/fitting/superquadric_fitter.h"
 #include "pcl_haptic/geometry/superquadric_mesh.h"
 #include "pcl_haptic/geometry/superquadric_sampling.h"
@@ -13,6 +14,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -20,16 +22,16 @@ namespace {
 
 using namespace pcl_haptic;
 
-nlohmann::json modelJson(const SuperquadricFit& fit) {
+nlohmann::json modelJson(const SuperquadricFitResult& fit) {
   nlohmann::json m = io::superquadricToJson(fit.model);
   m["class"] = toString(fit.shape);
   return m;
 }
 
-nlohmann::json stddevJson(const SuperquadricFit& fit) {
+nlohmann::json stddevJson(const SuperquadricFitResult& fit) {
   if (!fit.has_stddev) return nullptr;
   nlohmann::json s;
-  s["a"] = io::toJson(fit.stddev.size);
+  s["a"] = io::toJson(fit.stddev.a);
   s["epsilon"] = io::toJson(fit.stddev.epsilon);
   s["taper"] = io::toJson(fit.stddev.taper);
   s["center"] = io::toJson(fit.stddev.center);
@@ -94,31 +96,32 @@ int main(int argc, char** argv) {
     if (json_path == "-") throw tools::usageError("--json", "needs a file name (stdout is the default)");
     if (!mesh_path.empty() && !io::isMeshFileName(mesh_path))
       throw tools::usageError("--mesh", "needs a .vtk or .ply file name, got '" + mesh_path + "'");
-    SuperquadricFitterOptions options;
-    options.fit_taper = !no_taper;
-    options.threshold = threshold;
-    options.seed = tool.seed();
-    options.rest_on_support = !float_on_plane;
+    std::optional<Eigen::Vector4d> support_plane;
     if (!plane.empty()) {
       const Eigen::Vector4d p(plane[0], plane[1], plane[2], plane[3]);
       if (!p.allFinite() || !(p.head<3>().norm() > 0))
         throw tools::usageError("--support-plane", "needs a finite, non-zero normal a,b,c");
-      options.support_plane = p;
+      support_plane = p;
     }
 
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
-    const std::string name = input == "-" ? "<stdin>" : input;
+    const std::string name = io::displayName(input);
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::fromPCLPointCloud2(blob, *cloud);
 
-    SuperquadricFit fit;
+    SuperquadricFitResult fit;
     try {
-      SuperquadricFitter<pcl::PointXYZ> fitter(options);
+      SuperquadricFitter<pcl::PointXYZ> fitter;
       fitter.setInputCloud(cloud);
-      fit = fitter.fit();
+      fitter.setFitTaper(!no_taper);
+      fitter.setDistanceThreshold(threshold);
+      fitter.setSupportPlane(support_plane);
+      fitter.setRestOnSupport(!float_on_plane);
+      fitter.setSeed(tool.seed());
+      fitter.compute(fit);
     } catch (const FitError& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
@@ -132,18 +135,15 @@ int main(int argc, char** argv) {
     result["outliers"] = fit.outliers.size();
     result["rms"] = fit.rms;
     result["threshold"] = fit.threshold;
-    result["fit_ms"] = fit.timings.total_ms;
+    result["fit_ms"] = fit.fit_ms;
     result["seed"] = tool.seed();
-    if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
+    if (support_plane) result["support_plane"] = io::toJson(*support_plane);
 
     const auto encoding = io::parseEncoding(encoding_name);
     if (!surface_path.empty()) {
       std::mt19937 rng(tool.seed());
-      pcl::PointCloud<pcl::PointXYZ> surface;
-      for (const auto& p : sampleSurface(fit.model, surface_points, rng))
-        surface.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                        static_cast<float>(p.z())));
-      io::writePCD(surface_path, surface, encoding);
+      io::writePCD(surface_path, cloudFromEigen<pcl::PointXYZ>(sampleSurface(fit.model, surface_points, rng)),
+                   encoding);
     }
     if (!mesh_path.empty()) io::writeMesh(mesh_path, makeSuperquadricMesh(fit.model, {mesh_resolution, false}));
     if (!inliers_path.empty()) io::writePCD(inliers_path, blob, fit.inliers, encoding);
@@ -154,9 +154,9 @@ int main(int argc, char** argv) {
       io::writeJson(result, stdout_outputs > 0 ? std::cerr : std::cout);
 
     std::ostringstream summary;
-    summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()
+    summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.a.transpose()
             << " m, epsilon = " << fit.model.epsilon.transpose() << ", " << fit.inliers.size() << " inliers, rms "
-            << fit.rms << " m, " << fit.timings.total_ms << " ms";
+            << fit.rms << " m, " << fit.fit_ms << " ms";
     tool.info(summary.str());
   });
 }

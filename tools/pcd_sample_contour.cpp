@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     o.rows = cells[0];
     o.cols = cells[1];
     o.seed = tool.seed();
-    o.points = points > 0 ? points : o.shape == ContourShape::circle ? 245 : o.shape == ContourShape::triangle ? 259 : 1387;
+    o.points = points > 0 ? points : paperPointCount(o.shape);
     if (toVector(normal).norm() == 0) throw tools::usageError("--normal", "must not be zero");
     o.pose = random_pose ? randomContourPose(tool.seed() ^ 0x9e3779b9u)
                          : contourPose(toVector(center), toVector(normal), angle_deg * M_PI / 180.0);

@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     if (random) {
       sq = randomSuperquadric(rng, upright, random_taper).scaled(random_scale);
     } else {
-      sq.size = Eigen::Vector3d(size[0], size[1], size[2]);
+      sq.a = Eigen::Vector3d(size[0], size[1], size[2]);
       sq.epsilon = Eigen::Vector2d(epsilon[0], epsilon[1]);
       sq.taper = Eigen::Vector2d(taper[0], taper[1]);
       if (*quat_opt) {
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
 
     SyntheticCloudOptions options;
     options.points = points;
-    options.noise_sigma = noise_rel > 0 ? noise_rel * sq.size.mean() : noise;
+    options.noise_sigma = noise_rel > 0 ? noise_rel * sq.a.mean() : noise;
     options.outlier_fraction = outliers;
     options.view = view_name == "seed" ? View::seed_region : view_name == "bottom-cut" ? View::bottom_cut : View::full;
     options.seed_keep_fraction = keep;
@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
 
     std::ostringstream summary;
     summary << cloud.size() - outlier_count << " surface points + " << outlier_count << " outliers (view " << view_name
-            << ", noise sigma " << options.noise_sigma << " m) on a = " << sq.size.transpose()
+            << ", noise sigma " << options.noise_sigma << " m) on a = " << sq.a.transpose()
             << " m, epsilon = " << sq.epsilon.transpose() << " -> " << (output == "-" ? "<stdout>" : output);
     tool.info(summary.str());
   });

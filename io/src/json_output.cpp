@@ -1,5 +1,6 @@
 #include "pcl_haptic/io/json_output.h"
 
+#include "pcl_haptic/io/pcd_stream.h"
 #include "pcl_haptic/version.h"
 
 #include <ostream>
@@ -11,7 +12,7 @@ nlohmann::json makeResult(const std::string& tool, const std::string& input) {
   return {{"tool", tool},
           {"version", PCL_HAPTIC_VERSION_STRING},
           {"schema", kJsonSchemaVersion},
-          {"input", input == "-" ? "<stdin>" : input},
+          {"input", displayName(input)},
           {"units", "m"}};
 }
 
@@ -22,7 +23,7 @@ void writeJson(const nlohmann::json& result, std::ostream& os) {
 }
 
 nlohmann::json superquadricToJson(const Superquadric& sq) {
-  return {{"a", toJson(sq.size)},
+  return {{"a", toJson(sq.a)},
           {"epsilon", toJson(sq.epsilon)},
           {"taper", toJson(sq.taper)},
           {"center", toJson(sq.center)},

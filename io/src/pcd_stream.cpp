@@ -23,8 +23,6 @@ namespace pcl_haptic {
 namespace io {
 namespace {
 
-std::string displayName(const std::string& source) { return isStdStream(source) ? "<stdin>" : source; }
-
 [[noreturn]] void fail(const std::string& name, const std::string& problem) {
   throw InputError(name + ": " + problem);
 }

@@ -1,12 +1,12 @@
 // A minimal pcl_haptic application: read a contact cloud (a file or - for stdin), drop its stray contacts, and fit a
 // superquadric standing on the table z = 0. Built against the installed package (scripts/build-consumer).
-#include <pcl_haptic/filters/outlier_removal.h>
 #include <pcl_haptic/fitting/superquadric_fitter.h>
 #include <pcl_haptic/io/json_output.h>
 #include <pcl_haptic/io/pcd_stream.h>
 #include <pcl_haptic/version.h>
 
 #include <pcl/common/io.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
 
 #include <exception>
@@ -22,21 +22,27 @@ int main(int argc, char** argv) {
     pcl_haptic::io::readPCD(argv[1], blob);
     const std::size_t read = blob.width * blob.height;
     pcl_haptic::io::removeNonFinitePoints(blob);
-    const pcl_haptic::OutlierSplit split = pcl_haptic::splitStatisticalOutliers(blob, 8, 1.0);
+    // PCL's own filter on the blob (its mean k counts the query point: 8 + 1 averages over 8 neighbours).
+    pcl::StatisticalOutlierRemoval<pcl::PCLPointCloud2> filter(/*extract_removed_indices=*/true);
+    filter.setInputCloud(pcl::make_shared<pcl::PCLPointCloud2>(blob));
+    filter.setMeanK(8 + 1);
+    filter.setStddevMulThresh(1.0);
+    pcl::PCLPointCloud2 kept;
+    filter.filter(kept);
+    const std::size_t removed = filter.getRemovedIndices()->size();
     auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    pcl::fromPCLPointCloud2(blob, *cloud);
+    pcl::fromPCLPointCloud2(kept, *cloud);
 
-    // Fit only the points the filter kept: PCL-style indices, no copy.
     pcl_haptic::SuperquadricFitter<pcl::PointXYZ> fitter;
     fitter.setInputCloud(cloud);
-    fitter.setIndices(pcl::make_shared<pcl::Indices>(split.kept));
-    fitter.options().support_plane = Eigen::Vector4d(0, 0, 1, 0);  // the table, normal up
-    const pcl_haptic::SuperquadricFit fit = fitter.fit();
+    fitter.setSupportPlane(Eigen::Vector4d(0, 0, 1, 0));  // the table, normal up
+    pcl_haptic::SuperquadricFitResult fit;
+    fitter.compute(fit);
 
     nlohmann::json result = pcl_haptic::io::makeResult("consumer", argv[1]);
     result["library_version"] = PCL_HAPTIC_VERSION_STRING;
-    result["points"] = {{"read", read}, {"kept", split.kept.size()}, {"removed", split.removed.size()}};
-    result["model"] = {{"a", pcl_haptic::io::toJson(fit.model.size)},
+    result["points"] = {{"read", read}, {"kept", cloud->size()}, {"removed", removed}};
+    result["model"] = {{"a", pcl_haptic::io::toJson(fit.model.a)},
                        {"epsilon", pcl_haptic::io::toJson(fit.model.epsilon)},
                        {"center", pcl_haptic::io::toJson(fit.model.center)},
                        {"class", pcl_haptic::toString(fit.shape)}};

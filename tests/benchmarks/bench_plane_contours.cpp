@@ -12,6 +12,7 @@
 //
 // Usage: bench_plane_contours [seeds=20]      (prints a markdown table; ~2 s)
 //        BENCH_VERBOSE=1 also prints every triangle and grid fit on stderr.
+#include "pcl_haptic/common/pcl_console.h"
 #include "pcl_haptic/fitting/contour_fit.h"
 #include "pcl_haptic/fitting/plane_fit.h"
 #include "pcl_haptic/fitting/plane_fit_clouds.h"
@@ -71,7 +72,7 @@ void runOne(const Case& c, bool outliers, double in_plane_ratio, std::uint32_t s
   pcl::copyPointCloud(sample.cloud, *cloud);
 
   const auto start = std::chrono::steady_clock::now();
-  PlaneFit<pcl::PointXYZ> fit;
+  PlaneFitter<pcl::PointXYZ> fit;
   fit.setInputCloud(cloud);
   if (outliers) fit.setRansacDistanceThreshold(3.0 * c.paper_sigma);
   PlaneFitResult plane;
@@ -136,13 +137,15 @@ std::string fmt(double v, int digits = 2) {
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 20;
+  // The grid fits try line hypotheses that may not exist; PCL logs each miss as an error.
+  const ScopedPclVerbosity quiet(pcl::console::L_ALWAYS);
   if (seeds < 1) {
     std::fprintf(stderr, "usage: bench_plane_contours [seeds >= 1]\n");
     return 2;
   }
-  const std::vector<Case> cases{{ContourShape::circle, 245, 0.00537},
-                                {ContourShape::triangle, 259, 0.00602},
-                                {ContourShape::grid, 1387, 0.00586}};
+  const std::vector<Case> cases{{ContourShape::circle, paperPointCount(ContourShape::circle), 0.00537},
+                                {ContourShape::triangle, paperPointCount(ContourShape::triangle), 0.00602},
+                                {ContourShape::grid, paperPointCount(ContourShape::grid), 0.00586}};
   const char* measured[] = {"radius 80 mm", "sides 160/178.9/178.9 mm, angles 53.1/63.4/63.4°",
                             "pitch 53.3 x 53.3 mm, angle 90°"};
   std::printf("Planar contours, 160 mm bounding box, %d seeds (random plane poses) per row; errors are |fit - truth|,"

@@ -61,11 +61,11 @@ Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int tri
     const Superquadric truth = randomSuperquadric(rng, sc.upright);
     SyntheticCloudOptions so;
     so.points = n;
-    so.noise_sigma = sc.noise * truth.size.mean();
+    so.noise_sigma = sc.noise * truth.a.mean();
     so.outlier_fraction = sc.outliers;
     so.view = sc.view;
     const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
-    SuperquadricFitterOptions fo;
+    SuperquadricFitOptions fo;
     fo.reject_outliers = method.robust;
     fo.seed = seed + t;
     if (sc.use_plane && method.robust) fo.support_plane = cloud.support_plane;
@@ -73,7 +73,7 @@ Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int tri
     const double c0 = threadCpuMs();
     double score = 1e9;
     try {
-      const SuperquadricFit fit = fitSuperquadric(cloud.points, fo);
+      const SuperquadricFitResult fit = fitSuperquadric(cloud.points, fo);
       row.cpu.push_back(threadCpuMs() - c0);
       row.wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
       score = chamferScore(fit.model, truth);
@@ -148,14 +148,14 @@ int main(int argc, char** argv) {
         const Superquadric truth = randomSuperquadric(rng);
         SyntheticCloudOptions so;
         so.points = n;
-        so.noise_sigma = 0.02 * truth.size.mean();
+        so.noise_sigma = 0.02 * truth.a.mean();
         so.outlier_fraction = 0.2;
         const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
         total = cloud.points.size();
-        SuperquadricFitterOptions fo;
+        SuperquadricFitOptions fo;
         const auto w0 = std::chrono::steady_clock::now();
         const double c0 = threadCpuMs();
-        const SuperquadricFit fit = fitSuperquadric(cloud.points, fo);
+        const SuperquadricFitResult fit = fitSuperquadric(cloud.points, fo);
         cpu.push_back(threadCpuMs() - c0);
         wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
         ok += chamferScore(fit.model, truth) < 0.05;

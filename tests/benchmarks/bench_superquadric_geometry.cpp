@@ -94,7 +94,7 @@ int main() {
       {{0.5, 2.5, 1}, {1.5, 0.3}}};
   for (const auto& [a, eps] : shapes) {
     Superquadric sq;
-    sq.size = a;
+    sq.a = a;
     sq.epsilon = eps;
     const double area = meshArea(sq);
     std::uniform_real_distribution<double> eta(-M_PI / 2, M_PI / 2), omega(-M_PI, M_PI);

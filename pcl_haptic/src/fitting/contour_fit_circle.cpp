@@ -9,7 +9,9 @@ namespace pcl_haptic {
 
 using namespace contour_detail;
 
-CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options) {
+CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options,
+                        const pcl::Indices& indices) {
+  checkIndices(indices, points.cols());
   const Normalised n = normalise(points, options, 3, "circle");
   auto model = pcl::make_shared<pcl::SampleConsensusModelCircle2D<pcl::PointXYZ>>(n.cloud);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, n.threshold);
@@ -47,7 +49,7 @@ CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions&
   }
   out.coverage = coverage(angles, 2 * M_PI * coefficients[2], n.threshold);
   checkCoverage(out.coverage, options.min_coverage, "circle: the circle");
-  out.inliers = std::move(inliers);
+  out.inliers = toCloudIndices(std::move(inliers), indices);
   return out;
 }
 

@@ -56,6 +56,11 @@ std::vector<double> positionsAlong(const Eigen::Matrix2Xd& points, const pcl::In
                                    const Eigen::Vector2d& b);
 void checkCoverage(double value, double minimum, const std::string& what);
 
+/// Throws std::invalid_argument when `indices` is given (not empty) with another size than the points.
+void checkIndices(const pcl::Indices& indices, Eigen::Index points);
+/// Column positions -> cloud indices (`indices[column]`; the column itself when `indices` is empty).
+pcl::Indices toCloudIndices(pcl::Indices columns, const pcl::Indices& indices);
+
 /// Moves the polygon's vertices to the maximum of the likelihood of "points uniform along the perimeter + isotropic
 /// Gaussian noise of `sigma`, over a background as dense as a point `truncation` sigmas off a side" (Ceres, L-BFGS).
 /// Leaves the vertices unchanged when sigma is (nearly) 0, the solver fails or a vertex would move by more than

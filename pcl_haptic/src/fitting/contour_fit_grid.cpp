@@ -194,7 +194,9 @@ GridAssignment refineGrid(const Normalised& n, int rounds, std::array<Family, 2>
 
 }  // namespace
 
-GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const ContourFitOptions& options) {
+GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const ContourFitOptions& options,
+                    const pcl::Indices& indices) {
+  checkIndices(indices, points.cols());
   if (rows < 1 || cols < 1) throw ContourFitError("grid: needs at least 1 x 1 cells");
   const Normalised n = normalise(points, options, 3 * (rows + cols + 2), "grid");
 
@@ -253,7 +255,7 @@ GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const Co
     }
   }
   checkCoverage(out.coverage, options.min_coverage, "grid: a grid line");
-  out.inliers = std::move(best_assignment.inliers);
+  out.inliers = toCloudIndices(std::move(best_assignment.inliers), indices);
   return out;
 }
 

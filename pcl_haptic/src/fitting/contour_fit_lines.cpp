@@ -2,7 +2,6 @@
 
 #include "pcl_haptic/fitting/plane_fit.h"
 
-#include <pcl/console/print.h>
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_line.h>
 #include <pcl/search/kdtree.h>
@@ -11,6 +10,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace pcl_haptic {
 namespace contour_detail {
@@ -97,6 +98,18 @@ void checkCoverage(double value, double minimum, const std::string& what) {
     throw ContourFitError(what + " is only " + std::to_string(static_cast<int>(std::lround(100 * value))) +
                           " % covered by points (minimum " + std::to_string(static_cast<int>(std::lround(100 * minimum))) +
                           " %): the cloud does not look like this shape");
+}
+
+void checkIndices(const pcl::Indices& indices, Eigen::Index points) {
+  if (!indices.empty() && static_cast<Eigen::Index>(indices.size()) != points)
+    throw std::invalid_argument("contour fit: " + std::to_string(indices.size()) + " indices for " +
+                                std::to_string(points) + " points");
+}
+
+pcl::Indices toCloudIndices(pcl::Indices columns, const pcl::Indices& indices) {
+  if (indices.empty()) return columns;
+  for (auto& i : columns) i = indices[i];
+  return columns;
 }
 
 namespace {
@@ -197,12 +210,9 @@ pcl::Indices LineSearch::next(Line2& line, const Eigen::Vector2d* axis, double m
   if (axis) model->setAxis(*axis, max_angle);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, band_);
   ransac.setMaxIterations(max_iterations_);
-  // Not finding a line is an expected outcome here (a grid hypothesis that does not fit): keep PCL quiet.
-  const auto verbosity = pcl::console::getVerbosityLevel();
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  const bool found = ransac.computeModel();
-  pcl::console::setVerbosityLevel(verbosity);
-  if (!found) return {};
+  // Not finding a line is an expected outcome here (a grid hypothesis that does not fit). PCL logs it as an error;
+  // the console is the application's (see pcl_haptic/common/pcl_console.h).
+  if (!ransac.computeModel()) return {};
   pcl::Indices run;
   ransac.getInliers(run);
   if (run.size() < 3) return {};

@@ -1,4 +1,5 @@
 #include "contour_fit_detail.h"
+#include "robust_statistics.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -83,14 +84,14 @@ double robustSigma(const Normalised& n, const std::vector<Eigen::Vector2d>& vert
   for (Eigen::Index p = 0; p < n.points.cols(); ++p)
     if (a.side_of[p] >= 0)
       distances.push_back(segmentDistance(n.points.col(p), vertices[a.side_of[p]], vertices[(a.side_of[p] + 1) % k]));
-  if (distances.empty()) return 0.0;
-  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
-  return 1.4826 * distances[distances.size() / 2];
+  return detail::robustSigma(distances);
 }
 
 }  // namespace
 
-PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const ContourFitOptions& options) {
+PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const ContourFitOptions& options,
+                          const pcl::Indices& indices) {
+  checkIndices(indices, points.cols());
   if (sides < 3) throw ContourFitError("polygon: needs at least 3 sides, got " + std::to_string(sides));
   const Normalised n = normalise(points, options, 3 * sides, "polygon");
   std::vector<Line2> lines;
@@ -170,6 +171,7 @@ PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const Conto
     if (side_of[p] >= 0) out.inliers.push_back(static_cast<pcl::index_t>(p));
   if (out.inliers.empty()) throw ContourFitError("polygon: no point lies within the threshold of the polygon");
   out.rms = std::sqrt(residual / static_cast<double>(out.inliers.size())) * n.scale;
+  out.inliers = toCloudIndices(std::move(out.inliers), indices);
   return out;
 }
 

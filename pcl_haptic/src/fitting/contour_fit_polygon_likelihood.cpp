@@ -2,7 +2,8 @@
 // isotropic Gaussian noise, over a constant background for clutter. Unlike "assign to the nearest side, fit each
 // side's line", the likelihood of a point near a vertex sums over both sides, so points near a vertex are neither
 // claimed by the wrong side nor lost by the right one: the hard assignment lengthened the triangle's legs by
-// ~0.4 mm (0.2 %) at 3 mm of noise, this does not (tests/test_contour_fit.cpp, PolygonSidesUnbiased).
+// ~0.4 mm (0.2 %) at 3 mm of noise, this does not (tests/test_contour_fit.cpp,
+// ContourFit.PolygonSideLengthsAreUnbiasedUnderNoise).
 #include "contour_fit_detail.h"
 
 #include <ceres/gradient_problem.h>

@@ -1,8 +1,6 @@
 #include "pcl_haptic/fitting/plane_fit.h"
-#include "pcl_haptic/fitting/impl/plane_fit.hpp"
 
-#include <pcl/impl/instantiate.hpp>
-#include <pcl/point_types.h>
+#include "pcl_haptic/common/degeneracy.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -13,8 +11,6 @@
 namespace pcl_haptic {
 namespace {
 
-// Below this ratio of the middle to the largest principal spread the points form a line (or a point).
-constexpr double kCollinearRatio = 1e-5;
 // The viewpoint is "in the plane" when closer than this fraction of the cloud's extent.
 constexpr double kViewpointInPlane = 1e-9;
 
@@ -45,8 +41,9 @@ void fitPcaPlane(const Eigen::Matrix3Xd& points, const Eigen::Vector3d& viewpoin
   const Eigen::Matrix3d covariance = centred * centred.transpose() / static_cast<double>(n);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   const Eigen::Vector3d eigenvalues = solver.eigenvalues().cwiseMax(0.0);
-  if (!(eigenvalues[2] > 0)) throw PlaneFitError("all " + std::to_string(n) + " points coincide");
-  if (std::sqrt(eigenvalues[1] / eigenvalues[2]) < kCollinearRatio)
+  const Degeneracy degeneracy = degeneracyOf(eigenvalues);
+  if (degeneracy == Degeneracy::coincident) throw PlaneFitError("all " + std::to_string(n) + " points coincide");
+  if (degeneracy == Degeneracy::collinear)
     throw PlaneFitError("the " + std::to_string(n) + " points are collinear: they do not define a plane");
 
   Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
@@ -74,5 +71,11 @@ void fitPcaPlane(const Eigen::Matrix3Xd& points, const Eigen::Vector3d& viewpoin
 
 }  // namespace pcl_haptic
 
-PCL_INSTANTIATE(PlaneFit, (pcl::PointXYZ)(pcl::PointXYZI)(pcl::PointXYZL)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)
-                              (pcl::PointNormal)(pcl::PointXYZINormal))
+#ifndef PCL_NO_PRECOMPILE
+#include "pcl_haptic/fitting/impl/plane_fit.hpp"
+
+#include <pcl/impl/instantiate.hpp>
+#include <pcl/point_types.h>
+
+PCL_INSTANTIATE(PlaneFitter, PCL_XYZ_POINT_TYPES)
+#endif  // PCL_NO_PRECOMPILE

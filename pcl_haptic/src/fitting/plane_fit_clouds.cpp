@@ -1,5 +1,7 @@
 #include "pcl_haptic/fitting/plane_fit_clouds.h"
 
+#include "pcl_haptic/common/point_adapter.h"
+
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>
 
@@ -96,7 +98,7 @@ pcl::PCLPointCloud2 projectOntoPlane(const pcl::PCLPointCloud2& cloud, const Pla
   uv.width = cloud.width;
   uv.height = cloud.height;
   for (std::size_t i = 0; i < xyz.size(); ++i) {
-    const Eigen::Vector3d p = plane.project(xyz[i].getVector3fMap().cast<double>());
+    const Eigen::Vector3d p = plane.project(toEigen(xyz[i]));
     setCoordinate(projected, cloud.fields[fx], i, p.x());
     setCoordinate(projected, cloud.fields[fy], i, p.y());
     setCoordinate(projected, cloud.fields[fz], i, p.z());
@@ -114,7 +116,7 @@ Eigen::Matrix2Xd inPlaneCoordinates(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                                     const PlaneFitResult& plane) {
   Eigen::Matrix2Xd uv(2, indices.size());
   for (std::size_t i = 0; i < indices.size(); ++i)
-    uv.col(i) = plane.toPlane(cloud[indices[i]].getVector3fMap().cast<double>());
+    uv.col(i) = plane.toPlane(toEigen(cloud[indices[i]]));
   return uv;
 }
 

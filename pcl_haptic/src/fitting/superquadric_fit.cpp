@@ -1,5 +1,8 @@
 #include "pcl_haptic/fitting/superquadric_fit.h"
 
+#include "pcl_haptic/common/degeneracy.h"
+#include "robust_statistics.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -119,7 +122,7 @@ Superquadric startFromAxes(const Points& points, const Eigen::Matrix3d& R, const
   for (int j = 0; j < 3; ++j) {
     for (std::size_t i = 0; i < points.size(); ++i) proj[i] = R.col(j).dot(points[i] - origin);
     const double lo = percentile(proj, kLowPercentile), hi = percentile(proj, kHighPercentile);
-    sq.size[j] = std::max(0.5 * (hi - lo), 0.02);
+    sq.a[j] = std::max(0.5 * (hi - lo), 0.02);
     mid[j] = 0.5 * (hi + lo);
   }
   sq.center = origin + R * mid;
@@ -147,7 +150,7 @@ std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool suppo
       Superquadric c = sq;
       for (int j = 0; j < 3; ++j) {
         c.rotation.col(j) = sq.rotation.col((j + shift) % 3);
-        c.size[j] = sq.size[(j + shift) % 3];
+        c.a[j] = sq.a[(j + shift) % 3];
       }
       c.epsilon = Eigen::Vector2d(sq.epsilon[1], sq.epsilon[0]);
       c.taper.setZero();
@@ -160,7 +163,7 @@ std::vector<Superquadric> symmetricCandidates(const Superquadric& sq, bool suppo
     Superquadric d = s;
     d.epsilon[1] = std::clamp(2.0 - s.epsilon[1], kMinEpsilon, kMaxEpsilon);
     const double factor = std::pow(2.0, (1.0 - s.epsilon[1]) / 2.0);
-    d.size[0] = d.size[1] = 0.5 * (s.size[0] + s.size[1]) * factor;
+    d.a[0] = d.a[1] = 0.5 * (s.a[0] + s.a[1]) * factor;
     d.rotation = s.rotation * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     d.taper.setZero();
     out.push_back(d);
@@ -178,19 +181,12 @@ std::vector<double> residuals(const Superquadric& sq, const Points& points) {
   return r;
 }
 
-/// Robust sigma of the residuals: 1.4826 x median |r|.
-double robustSigma(const std::vector<double>& r) {
-  std::vector<double> a(r.size());
-  for (std::size_t i = 0; i < r.size(); ++i) a[i] = std::abs(r[i]);
-  return 1.4826 * percentile(a, 0.5);
-}
-
 void checkCloud(const Points& points) {
   if (points.size() < kMinSuperquadricFitPoints)
-    throw FitError("a superquadric fit needs at least " + std::to_string(kMinSuperquadricFitPoints) +
+    throw SuperquadricFitError("a superquadric fit needs at least " + std::to_string(kMinSuperquadricFitPoints) +
                    " points, got " + std::to_string(points.size()));
   for (const auto& p : points)
-    if (!p.allFinite()) throw FitError("the cloud has non-finite points (NaN or infinity)");
+    if (!p.allFinite()) throw SuperquadricFitError("the cloud has non-finite points (NaN or infinity)");
 }
 
 }  // namespace
@@ -213,13 +209,13 @@ ShapeClass classifySuperquadric(const Superquadric& sq) {
   const double e1 = sq.epsilon[0], e2 = sq.epsilon[1];
   if (sq.taper.cwiseAbs().maxCoeff() >= 0.5) return ShapeClass::wedge;
   if (round(e1) && round(e2))
-    return sq.size.minCoeff() >= 0.85 * sq.size.maxCoeff() ? ShapeClass::sphere : ShapeClass::ellipsoid;
+    return sq.a.minCoeff() >= 0.85 * sq.a.maxCoeff() ? ShapeClass::sphere : ShapeClass::ellipsoid;
   if (flat(e1) && flat(e2)) return ShapeClass::box;
   if (flat(e1) && round(e2)) return ShapeClass::cylinder;
   return ShapeClass::other;
 }
 
-SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOptions& options) {
+SuperquadricFitResult fitSuperquadric(const Points& input, const SuperquadricFitOptions& options) {
   const auto t0 = Clock::now();
   checkCloud(input);
   if (options.threshold < 0 || !std::isfinite(options.threshold))
@@ -232,7 +228,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
   double sum_sq = 0;
   for (const auto& p : input) sum_sq += (p - mean).squaredNorm();
   const double scale = std::sqrt(sum_sq / input.size());
-  if (!(scale > 0) || !std::isfinite(scale)) throw FitError("all points coincide");
+  if (!(scale > 0) || !std::isfinite(scale)) throw SuperquadricFitError("all points coincide");
   Points points(input.size());
   for (std::size_t i = 0; i < input.size(); ++i) points[i] = (input[i] - mean) / scale;
 
@@ -241,9 +237,11 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (const auto& p : points) cov += p * p.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov / points.size());
-    const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0);  // increasing
-    if (ev[1] < 1e-10 * ev[2]) throw FitError("all points are collinear: a superquadric needs a 3D cloud");
-    if (ev[0] < 1e-10 * ev[2]) throw FitError("all points are coplanar: a superquadric needs a 3D cloud");
+    const Degeneracy degeneracy = degeneracyOf(es.eigenvalues().cwiseMax(0));
+    if (degeneracy == Degeneracy::collinear || degeneracy == Degeneracy::coincident)
+      throw SuperquadricFitError("all points are collinear: a superquadric needs a 3D cloud");
+    if (degeneracy == Degeneracy::coplanar)
+      throw SuperquadricFitError("all points are coplanar: a superquadric needs a 3D cloud");
   }
 
   // Support plane in the normalised frame.
@@ -297,9 +295,9 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     std::vector<double> heights(sample.size());
     for (std::size_t i = 0; i < sample.size(); ++i) heights[i] = n.dot(sample[i]) + (*plane)[3];
     const double top = std::max(percentile(heights, 0.98), 0.04);
-    s.size[2] = 0.5 * top;
+    s.a[2] = 0.5 * top;
     // Centre: in-plane from the percentiles, height a3 above the plane.
-    s.center = s.center - n * (n.dot(s.center) + (*plane)[3]) + n * s.size[2];
+    s.center = s.center - n * (n.dot(s.center) + (*plane)[3]) + n * s.a[2];
     starts.push_back(s);
   } else if (!options.reject_outliers) {
     const Frame f = robustMoments(sample);
@@ -309,7 +307,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     for (int k = 0; k < 3; ++k) starts.push_back(startFromAxes(sample, axesWithZ(f.axes, k), f.mean));
   }
 
-  SuperquadricFit fit;
+  SuperquadricFitResult fit;
   SuperquadricRefinerOptions start_options;
   start_options.fit_taper = false;
   start_options.max_iterations = options.start_iterations;
@@ -324,13 +322,10 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     ls.max_iterations = 100;
     ls.function_tolerance = 1e-7;
     ls.compute_stddev = options.compute_stddev;
-    const auto tf = Clock::now();
-    const SuperquadricRefinement r = SuperquadricRefiner(ls).refine(points, starts.front());
-    fit.timings.final_ms = elapsedMs(tf);
+    const SuperquadricRefinementResult r = SuperquadricRefiner(ls).refine(points, starts.front());
     fit.model = r.model;
     fit.stddev = r.stddev;
     fit.has_stddev = r.has_stddev;
-    fit.starts = 1;
     fit.threshold = std::numeric_limits<double>::infinity();
     fit.inliers.resize(points.size());
     std::iota(fit.inliers.begin(), fit.inliers.end(), 0);
@@ -340,7 +335,6 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
     start_options.loss = RobustLoss::cauchy;
     start_options.loss_scale = kStartLossScale;
     const SuperquadricRefiner start_refiner(start_options);
-    const auto ts = Clock::now();
     // Every start is refined to convergence: a few probing iterations misjudged which of them leads to the right
     // basin for 1.5 % of the benchmark's partial views. Then each symmetric re-parameterisation of the best is
     // probed and followed up only if it already beats the converged fit.
@@ -356,12 +350,8 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       }
       return sum;
     };
-    auto run = [&](const SuperquadricRefiner& refiner, const Points& pts, const Superquadric& s) {
-      ++fit.starts;
-      const SuperquadricRefinement r = refiner.refine(pts, s);
-      fit.iterations += r.iterations;
-      fit.point_iterations += static_cast<long>(pts.size()) * r.iterations;
-      return r.model;
+    auto run = [](const SuperquadricRefiner& refiner, const Points& pts, const Superquadric& s) {
+      return refiner.refine(pts, s).model;
     };
     Superquadric best;
     double best_score = std::numeric_limits<double>::infinity();
@@ -378,15 +368,13 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       const double sc = score(m, sample);
       if (sc < best_score) { best_score = sc; best = m; }
     }
-    fit.timings.starts_ms = elapsedMs(ts);
 
     // Consensus on the residuals, then the final refinement on every inlier of the full cloud; repeated (at most
     // kConsensusRounds times) while the refined model changes the inlier set by more than 1 %: a start that is
     // slightly off must not exclude the points it fits worst for good.
-    const auto tf = Clock::now();
     const bool auto_threshold = !(options.threshold > 0);
     auto thresholdFor = [&](const std::vector<double>& res) {
-      return auto_threshold ? std::max(kSigmaMultiple * robustSigma(res), kMinThreshold) : options.threshold / scale;
+      return auto_threshold ? std::max(kSigmaMultiple * detail::robustSigma(res), kMinThreshold) : options.threshold / scale;
     };
     Superquadric model = best;
     std::vector<double> r = residuals(model, points);
@@ -406,9 +394,7 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
         if (inlier[i]) inlier_points.push_back(points[i]);
       if (inlier_points.size() < min_points) break;
       final_options.loss_scale = tau;
-      const SuperquadricRefinement fr = SuperquadricRefiner(final_options).refine(inlier_points, model);
-      fit.iterations += fr.iterations;
-      fit.point_iterations += static_cast<long>(inlier_points.size()) * fr.iterations;
+      const SuperquadricRefinementResult fr = SuperquadricRefiner(final_options).refine(inlier_points, model);
       model = fr.model;
       fit.stddev = fr.stddev;
       fit.has_stddev = fr.has_stddev;
@@ -422,7 +408,6 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
       }
       if (changed <= points.size() / 100) break;
     }
-    fit.timings.final_ms = elapsedMs(tf);
     fit.model = model;
     double sum = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -440,11 +425,11 @@ SuperquadricFit fitSuperquadric(const Points& input, const SuperquadricFitterOpt
   // Back to the cloud frame.
   fit.model = fit.model.scaled(scale);
   fit.model.center += mean;
-  fit.stddev.size *= scale;
+  fit.stddev.a *= scale;
   fit.stddev.center *= scale;
   if (!options.reject_outliers) fit.rms *= scale;
   fit.shape = classifySuperquadric(fit.model);
-  fit.timings.total_ms = elapsedMs(t0);
+  fit.fit_ms = elapsedMs(t0);
   return fit;
 }
 

@@ -62,7 +62,7 @@ int superquadricParameterCount(const SuperquadricRefinerOptions& options) {
   return n;
 }
 
-SuperquadricRefinement SuperquadricRefiner::refine(const std::vector<Eigen::Vector3d>& points,
+SuperquadricRefinementResult SuperquadricRefiner::refine(const std::vector<Eigen::Vector3d>& points,
                                                    const Superquadric& initial) const {
   const SuperquadricRefinerOptions& opt = options_;
   const int n_params = superquadricParameterCount(opt);
@@ -87,7 +87,7 @@ SuperquadricRefinement SuperquadricRefiner::refine(const std::vector<Eigen::Vect
   if (!(scale > 0)) throw std::invalid_argument("superquadric refinement: all points coincide");
 
   Parameters x{};
-  Eigen::Map<Eigen::Vector3d>(x.size) = initial.size / scale;
+  Eigen::Map<Eigen::Vector3d>(x.size) = initial.a / scale;
   Eigen::Map<Eigen::Vector2d>(x.eps) = initial.epsilon;
   Eigen::Map<Eigen::Vector2d>(x.taper) = initial.taper;
   for (int i = 0; i < 3; ++i) x.size[i] = std::clamp(x.size[i], 2 * kMinNormalisedSize, kMaxNormalisedSize / 2);
@@ -179,9 +179,9 @@ SuperquadricRefinement SuperquadricRefiner::refine(const std::vector<Eigen::Vect
   ceres::Solve(solver_options, &problem, &summary);
 
   // Back to the cloud frame.
-  SuperquadricRefinement out;
+  SuperquadricRefinementResult out;
   Superquadric& m = out.model;
-  m.size = Eigen::Map<Eigen::Vector3d>(x.size) * scale;
+  m.a = Eigen::Map<Eigen::Vector3d>(x.size) * scale;
   m.epsilon = Eigen::Map<Eigen::Vector2d>(x.eps);
   m.taper = Eigen::Map<Eigen::Vector2d>(x.taper);
   if (support) {
@@ -228,7 +228,7 @@ SuperquadricRefinement SuperquadricRefiner::refine(const std::vector<Eigen::Vect
         const Eigen::VectorXd sd = C.diagonal().cwiseMax(0).cwiseSqrt();
         SuperquadricStdDev& s = out.stddev;
         int k = 0;
-        s.size = sd.segment<3>(k) * scale; k += 3;
+        s.a = sd.segment<3>(k) * scale; k += 3;
         s.epsilon = sd.segment<2>(k); k += 2;
         if (opt.fit_taper) { s.taper = sd.segment<2>(k); k += 2; }
         if (support) {

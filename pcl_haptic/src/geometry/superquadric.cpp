@@ -11,12 +11,12 @@ double signedPower(double v, double e) {
 
 double Superquadric::insideOutside(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d q = toCanonical(p);
-  return superquadric::insideOutside(size.data(), epsilon.data(), taper.data(), q.data());
+  return superquadric::insideOutside(a.data(), epsilon.data(), taper.data(), q.data());
 }
 
 double Superquadric::signedRadialDistance(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d q = toCanonical(p);
-  return superquadric::signedRadialDistance(size.data(), epsilon.data(), taper.data(), q.data());
+  return superquadric::signedRadialDistance(a.data(), epsilon.data(), taper.data(), q.data());
 }
 
 Eigen::Vector3d Superquadric::surfacePoint(double eta, double omega) const {
@@ -24,9 +24,9 @@ Eigen::Vector3d Superquadric::surfacePoint(double eta, double omega) const {
   const double se = signedPower(std::sin(eta), epsilon[0]);
   const double cw = signedPower(std::cos(omega), epsilon[1]);
   const double sw = signedPower(std::sin(omega), epsilon[1]);
-  Eigen::Vector3d q(size[0] * ce * cw, size[1] * ce * sw, size[2] * se);
-  q.x() *= taper[0] * q.z() / size[2] + 1.0;
-  q.y() *= taper[1] * q.z() / size[2] + 1.0;
+  Eigen::Vector3d q(a[0] * ce * cw, a[1] * ce * sw, a[2] * se);
+  q.x() *= taper[0] * q.z() / a[2] + 1.0;
+  q.y() *= taper[1] * q.z() / a[2] + 1.0;
   return fromCanonical(q);
 }
 
@@ -39,7 +39,7 @@ Superquadric Superquadric::transformed(const Eigen::Isometry3d& transform) const
 
 Superquadric Superquadric::scaled(double factor) const {
   Superquadric out = *this;
-  out.size *= factor;
+  out.a *= factor;
   out.center *= factor;
   return out;
 }
@@ -49,10 +49,10 @@ bool Superquadric::isValid(std::string* why) const {
     if (why) *why = reason;
     return false;
   };
-  if (!size.allFinite() || !epsilon.allFinite() || !taper.allFinite() || !center.allFinite() ||
+  if (!a.allFinite() || !epsilon.allFinite() || !taper.allFinite() || !center.allFinite() ||
       !rotation.allFinite())
     return reject("non-finite parameter");
-  if ((size.array() <= 0).any()) return reject("size must be > 0");
+  if ((a.array() <= 0).any()) return reject("size must be > 0");
   if ((epsilon.array() < kMinEpsilon - 1e-9).any() || (epsilon.array() > kMaxEpsilon + 1e-9).any())
     return reject("epsilon outside [0.1, 2]");
   if ((taper.array().abs() > kMaxTaper + 1e-9).any()) return reject("taper outside [-1, 1]");

@@ -1,5 +1,6 @@
 #include "pcl_haptic/geometry/superquadric_mesh.h"
 
+#include "pcl_haptic/common/point_adapter.h"
 #include "pcl_haptic/geometry/superquadric_sampling.h"
 
 #include "cube_grid.h"
@@ -45,7 +46,7 @@ pcl::PolygonMesh makeSuperquadricMesh(const Superquadric& sq, const Superquadric
     if (new_index[v] < 0) continue;
     new_index[v] = static_cast<int>(cloud.size());
     const Eigen::Vector3d p = radialSurfacePoint(sq, grid.position(static_cast<int>(v)));
-    cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    cloud.push_back(fromEigen<pcl::PointXYZ>(p));
   }
   for (pcl::Vertices& polygon : polygons) {
     for (auto& v : polygon.vertices) v = static_cast<pcl::index_t>(new_index[v]);

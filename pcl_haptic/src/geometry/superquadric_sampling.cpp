@@ -32,24 +32,24 @@ Eigen::Vector3d radialSurfacePointCanonical(const Superquadric& sq, const Eigen:
   // On the cube's surface F of the unit shape lies in [1, 2^(eps2/eps1) + 1]: no overflow for eps >= 0.1.
   const Eigen::Vector3d unit = s / scale;
   const Eigen::Vector3d on_unit = unit * std::pow(unitInsideOutside(sq.epsilon, unit), -sq.epsilon[0] / 2.0);
-  Eigen::Vector3d q = sq.size.cwiseProduct(on_unit);
-  q.x() *= sq.taper[0] * q.z() / sq.size[2] + 1.0;
-  q.y() *= sq.taper[1] * q.z() / sq.size[2] + 1.0;
+  Eigen::Vector3d q = sq.a.cwiseProduct(on_unit);
+  q.x() *= sq.taper[0] * q.z() / sq.a[2] + 1.0;
+  q.y() *= sq.taper[1] * q.z() / sq.a[2] + 1.0;
   return q;
 }
 
 Eigen::Vector3d projectRadially(const Superquadric& sq, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = sq.toCanonical(p);
   Eigen::Vector3d u;
-  superquadric::untaper(sq.size.data(), sq.taper.data(), q.data(), u.data());
-  Eigen::Vector3d s = u.cwiseQuotient(sq.size);
+  superquadric::untaper(sq.a.data(), sq.taper.data(), q.data(), u.data());
+  Eigen::Vector3d s = u.cwiseQuotient(sq.a);
   if (!(s.cwiseAbs().maxCoeff() > 1e-300)) s = Eigen::Vector3d::UnitZ();
   return radialSurfacePoint(sq, s);
 }
 
 Eigen::Vector3d surfaceNormal(const Superquadric& sq, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = sq.toCanonical(p);
-  const Eigen::Vector3d& a = sq.size;
+  const Eigen::Vector3d& a = sq.a;
   const double e1 = sq.epsilon[0], e2 = sq.epsilon[1];
   const double fx = sq.taper[0] * q.z() / a[2] + 1.0, fy = sq.taper[1] * q.z() / a[2] + 1.0;
   const double x = fx != 0 ? q.x() / fx : 0.0, y = fy != 0 ? q.y() / fy : 0.0;

@@ -1,5 +1,6 @@
 #include "pcl_haptic/geometry/surface_distance.h"
 
+#include "pcl_haptic/common/point_adapter.h"
 #include "pcl_haptic/geometry/superquadric_sampling.h"
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -26,7 +27,7 @@ void sample(const Superquadric& sq, std::size_t n, unsigned seed, const Eigen::V
   s.cloud->reserve(n);
   for (Eigen::Vector3d& p : s.points) {
     p -= origin;
-    s.cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    s.cloud->push_back(fromEigen<pcl::PointXYZ>(p));
   }
   s.tree.setInputCloud(s.cloud);
 }

@@ -155,7 +155,7 @@ Superquadric randomSuperquadric(std::mt19937& rng, bool upright, bool with_taper
   std::uniform_real_distribution<double> size(0.5, 2.5), eps(kMinEpsilon, kMaxEpsilon), taper(-0.5, 0.5),
       yaw(-M_PI, M_PI);
   Superquadric sq;
-  sq.size = draw3(size, rng);
+  sq.a = draw3(size, rng);
   sq.epsilon[0] = eps(rng);
   sq.epsilon[1] = eps(rng);
   if (with_taper) {

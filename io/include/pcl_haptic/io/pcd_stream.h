@@ -8,6 +8,8 @@
  */
 #pragma once
 
+#include "pcl_haptic/common/exceptions.h"
+
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
 #include <pcl/point_cloud.h>
@@ -23,15 +25,15 @@ namespace pcl_haptic {
 namespace io {
 
 /// An input that cannot be read or is not a valid PCD; what() names the input.
-class InputError : public std::runtime_error {
+class InputError : public pcl_haptic::Exception {
  public:
-  using std::runtime_error::runtime_error;
+  using Exception::Exception;
 };
 
 /// An output that cannot be written; what() names the output.
-class OutputError : public std::runtime_error {
+class OutputError : public pcl_haptic::Exception {
  public:
-  using std::runtime_error::runtime_error;
+  using Exception::Exception;
 };
 
 enum class PCDEncoding { ascii, binary, binary_compressed };
@@ -98,6 +100,9 @@ void writeFileAtomicallyByName(const std::string& path, const std::function<void
 
 /// True for "-", which means standard input or output.
 inline bool isStdStream(const std::string& name) { return name == "-"; }
+
+/// How messages and JSON results name an input: "<stdin>" for "-", the path otherwise.
+inline std::string displayName(const std::string& input) { return isStdStream(input) ? "<stdin>" : input; }
 
 }  // namespace io
 }  // namespace pcl_haptic

@@ -23,23 +23,18 @@
  */
 #pragma once
 
+#include "pcl_haptic/common/exceptions.h"
+
 #include <pcl/types.h>
 
 #include <Eigen/Core>
 
 #include <array>
-#include <stdexcept>
 #include <vector>
 
 namespace pcl_haptic {
 
 struct PlaneFitResult;
-
-/// A contour cannot be fitted; what() says why.
-class ContourFitError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct ContourFitOptions {
   double threshold = 0.0;       ///< inlier distance to the contour (point units); must be > 0
@@ -55,7 +50,7 @@ struct CircleContour {
   double radius = 0.0;
   double rms = 0.0;      ///< RMS of the inliers' radial residuals |p - c| - r
   double coverage = 0.0; ///< fraction of the circle's angle bins holding inliers
-  pcl::Indices inliers;  ///< columns of the input within the threshold of the circle
+  pcl::Indices inliers;  ///< cloud indices of the points within the threshold of the circle (see fitCircle)
 };
 
 struct PolygonContour {
@@ -82,9 +77,15 @@ struct GridContour {
   pcl::Indices inliers;
 };
 
-CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options);
-PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const ContourFitOptions& options);
-GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const ContourFitOptions& options);
+/// The fits of in-plane points (columns of `points`, e.g. inPlaneCoordinates(cloud, plane.inliers, plane)).
+/// `indices` are the cloud indices of the columns (the indices the coordinates were taken at, e.g. plane.inliers);
+/// the results' inliers are those cloud indices, ascending like the columns. Empty `indices`: column k is index k.
+CircleContour fitCircle(const Eigen::Matrix2Xd& points, const ContourFitOptions& options,
+                        const pcl::Indices& indices = {});
+PolygonContour fitPolygon(const Eigen::Matrix2Xd& points, int sides, const ContourFitOptions& options,
+                          const pcl::Indices& indices = {});
+GridContour fitGrid(const Eigen::Matrix2Xd& points, int rows, int cols, const ContourFitOptions& options,
+                    const pcl::Indices& indices = {});
 
 /// The threshold used when none is given: 3 sigma of the plane fit (contact noise is about isotropic), at least
 /// 1 % of the in-plane extent sqrt(lambda1 + lambda2) so that noise-free clouds work too.

@@ -17,6 +17,8 @@
  */
 #pragma once
 
+#include "pcl_haptic/common/exceptions.h"
+
 #include <pcl/ModelCoefficients.h>
 #include <pcl/pcl_base.h>
 #include <pcl/point_cloud.h>
@@ -25,16 +27,9 @@
 #include <Eigen/Core>
 
 #include <memory>
-#include <stdexcept>
 #include <vector>
 
 namespace pcl_haptic {
-
-/// A plane cannot be fitted to the input; what() says why.
-class PlaneFitError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct PlaneFitResult {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< mean of the inliers
@@ -78,13 +73,13 @@ struct PlaneFitResult {
 void fitPcaPlane(const Eigen::Matrix3Xd& points, const Eigen::Vector3d& viewpoint, PlaneFitResult& result);
 
 template <typename PointT>
-class PlaneFit : public pcl::PCLBase<PointT> {
+class PlaneFitter : public pcl::PCLBase<PointT> {
  public:
-  using Ptr = std::shared_ptr<PlaneFit<PointT>>;
-  using ConstPtr = std::shared_ptr<const PlaneFit<PointT>>;
+  using Ptr = std::shared_ptr<PlaneFitter<PointT>>;
+  using ConstPtr = std::shared_ptr<const PlaneFitter<PointT>>;
   using PointCloud = pcl::PointCloud<PointT>;
 
-  PlaneFit() = default;
+  PlaneFitter() = default;
 
   /// The point the normal points towards (default: origin).
   void setViewPoint(const Eigen::Vector3d& viewpoint) { viewpoint_ = viewpoint; }
@@ -94,7 +89,9 @@ class PlaneFit : public pcl::PCLBase<PointT> {
   void setRansacDistanceThreshold(double distance) { ransac_distance_ = distance; }
   double getRansacDistanceThreshold() const { return ransac_distance_; }
   void setRansacMaxIterations(int iterations) { ransac_iterations_ = iterations; }
+  int getRansacMaxIterations() const { return ransac_iterations_; }
   void setRansacProbability(double probability) { ransac_probability_ = probability; }
+  double getRansacProbability() const { return ransac_probability_; }
 
   /// Fits the plane to the input cloud (restricted to the indices, if set). Throws PlaneFitError.
   void compute(PlaneFitResult& result);
@@ -106,7 +103,6 @@ class PlaneFit : public pcl::PCLBase<PointT> {
   using pcl::PCLBase<PointT>::deinitCompute;
 
  private:
-  Eigen::Matrix3Xd gather(const pcl::Indices& indices) const;
   pcl::Indices ransacInliers() const;
 
   Eigen::Vector3d viewpoint_ = Eigen::Vector3d::Zero();

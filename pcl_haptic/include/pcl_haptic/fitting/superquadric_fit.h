@@ -17,6 +17,7 @@
  */
 #pragma once
 
+#include "pcl_haptic/common/exceptions.h"
 #include "pcl_haptic/fitting/superquadric_refiner.h"
 #include "pcl_haptic/geometry/superquadric.h"
 
@@ -25,21 +26,16 @@
 #include <Eigen/Core>
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace pcl_haptic {
 
-/// A cloud that cannot be fitted (too few points, collinear, coplanar, non-finite); what() says why.
-class FitError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct SuperquadricFitterOptions {
+/// Parameters of fitSuperquadric (SuperquadricFitter has a setter for each).
+struct SuperquadricFitOptions {
   bool fit_taper = true;                ///< false: tx = ty = 0 (11 parameters)
-  double threshold = 0.0;               ///< inlier distance (radial, cloud units); <= 0: automatic from the data
+  double threshold = 0.0;               ///< inlier distance (radial, cloud units); 0: automatic from the data
+                                        ///< (negative or non-finite: std::invalid_argument)
   std::optional<Eigen::Vector4d> support_plane;  ///< ax + by + cz + d = 0, normal towards the object
   bool rest_on_support = true;          ///< with a support plane: the model stands on it (else: only above it)
   bool reject_outliers = true;          ///< false: plain radial least squares from one start (the baseline)
@@ -58,15 +54,12 @@ std::string toString(ShapeClass shape);
 ///  sphere:    eps1, eps2 round and all sizes within 15 % of each other;
 ///  ellipsoid: eps1, eps2 round;
 ///  box:       eps1, eps2 flat;
-///  cylinder:  eps1 flat and eps2 round (round cross-section, flat ends) -- or any axis permutation of that;
+///  cylinder:  eps1 flat and eps2 round (round cross-section, flat ends, axis along the model's z; a cylinder
+///             fitted with its axis along x or y has other exponents and is classed "other");
 ///  other:     everything else.
 ShapeClass classifySuperquadric(const Superquadric& sq);
 
-struct SuperquadricFitTimings {
-  double total_ms = 0, starts_ms = 0, final_ms = 0;  ///< the whole fit; the starts; consensus + final refinement
-};
-
-struct SuperquadricFit {
+struct SuperquadricFitResult {
   Superquadric model;
   SuperquadricStdDev stddev;
   bool has_stddev = false;
@@ -75,15 +68,12 @@ struct SuperquadricFit {
   double rms = 0;         ///< RMS radial distance of the inliers, cloud units
   double threshold = 0;   ///< inlier threshold used, cloud units
   ShapeClass shape = ShapeClass::other;
-  int starts = 0;         ///< LM runs from the starts (probes included)
-  int iterations = 0;     ///< LM iterations, all runs together
-  long point_iterations = 0;  ///< sum over the LM runs of points x iterations: the work, independent of the machine
-  SuperquadricFitTimings timings;
+  double fit_ms = 0;      ///< wall time of the whole fit, milliseconds
 };
 
-/// Fits `points` (cloud frame). Throws FitError for clouds that cannot be fitted, std::invalid_argument for bad
+/// Fits `points` (cloud frame). Throws SuperquadricFitError for clouds that cannot be fitted, std::invalid_argument for bad
 /// options.
-SuperquadricFit fitSuperquadric(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitterOptions& options);
+SuperquadricFitResult fitSuperquadric(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitOptions& options);
 
 /// Fewest points a fit accepts.
 constexpr std::size_t kMinSuperquadricFitPoints = 20;

@@ -37,14 +37,14 @@ struct SuperquadricRefinerOptions {
 /// One standard deviation of each parameter (cloud units; rotation: radians about the model's x, y, z axes).
 /// Residuals are assumed i.i.d. with the variance estimated from the fit (sum r^2 / (n - parameters)).
 struct SuperquadricStdDev {
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();  ///< of the semi-axes a1, a2, a3
   Eigen::Vector2d epsilon = Eigen::Vector2d::Zero();
   Eigen::Vector2d taper = Eigen::Vector2d::Zero();
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
 };
 
-struct SuperquadricRefinement {
+struct SuperquadricRefinementResult {
   Superquadric model;
   double rms = 0.0;        ///< RMS radial distance of the points to the refined model, cloud units
   double final_cost = 0.0; ///< Ceres' cost (with the robust loss), normalised units
@@ -58,12 +58,12 @@ class SuperquadricRefiner {
  public:
   explicit SuperquadricRefiner(const SuperquadricRefinerOptions& options = {}) : options_(options) {}
 
-  const SuperquadricRefinerOptions& options() const { return options_; }
-  SuperquadricRefinerOptions& options() { return options_; }
+  /// An Eigen-level building block (see docs/api.md): its parameters are fixed at construction.
+  const SuperquadricRefinerOptions& getOptions() const { return options_; }
 
   /// Refines `initial` on `points` (cloud frame). Throws std::invalid_argument for fewer points than parameters,
   /// non-finite points, an invalid initial model or a missing loss scale.
-  SuperquadricRefinement refine(const std::vector<Eigen::Vector3d>& points, const Superquadric& initial) const;
+  SuperquadricRefinementResult refine(const std::vector<Eigen::Vector3d>& points, const Superquadric& initial) const;
 
  private:
   SuperquadricRefinerOptions options_;

@@ -31,11 +31,16 @@ enum class ContourShape { circle, triangle, grid };
 ContourShape parseContourShape(const std::string& name);
 std::string toString(ContourShape shape);
 
+/// The number of contacts of each shape in the paper's experiment (Bierbaum et al. 2007, Sec. IV-A).
+constexpr int paperPointCount(ContourShape shape) {
+  return shape == ContourShape::circle ? 245 : shape == ContourShape::triangle ? 259 : 1387;
+}
+
 struct ContourSampleOptions {
   ContourShape shape = ContourShape::circle;
   double size = 0.160;          ///< edge of the square bounding box (m)
   int rows = 3, cols = 3;       ///< grid cells
-  int points = 245;             ///< total, outliers included
+  int points = paperPointCount(ContourShape::circle);  ///< total, outliers included
   double plane_noise = 0.0;     ///< standard deviation along the normal (m)
   double in_plane_noise = 0.0;  ///< standard deviation per in-plane axis (m)
   double outlier_fraction = 0.0;

@@ -19,7 +19,7 @@
 namespace pcl_haptic {
 
 struct Superquadric {
-  Eigen::Vector3d size = Eigen::Vector3d::Ones();     ///< a1, a2, a3 (> 0), cloud units
+  Eigen::Vector3d a = Eigen::Vector3d::Ones();        ///< semi-axes a1, a2, a3 (> 0), cloud units; JSON "a"
   Eigen::Vector2d epsilon = Eigen::Vector2d::Ones();  ///< eps1 (z profile), eps2 (x-y cross-section)
   Eigen::Vector2d taper = Eigen::Vector2d::Zero();    ///< tx, ty in [-1, 1]
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
@@ -40,7 +40,7 @@ struct Superquadric {
   Eigen::Vector3d surfacePoint(double eta, double omega) const;
 
   /// Largest semi-axis, the scale used by scores and normalisation.
-  double largestSemiAxis() const { return size.maxCoeff(); }
+  double largestSemiAxis() const { return a.maxCoeff(); }
 
   /// The same surface after p -> transform * p.
   Superquadric transformed(const Eigen::Isometry3d& transform) const;

@@ -13,19 +13,32 @@
  *
  * A minimal sample is kSampleSize points: computeModelCoefficients fits a superquadric (no taper) to them by
  * radial least squares from their moments. optimizeModelCoefficients refines all 13 parameters on the inliers
- * (SuperquadricRefiner). getModelType() returns pcl::SACMODEL_TORUS, a value PCL 1.13 declares but does not
- * implement: PCL's estimators never call it, and SACSegmentation cannot create this model by enum anyway.
+ * (SuperquadricRefiner). getModelType() returns SACMODEL_SUPERQUADRIC, a value that is none of PCL's SacModel
+ * enumerators (see there): PCL's estimators never call it, and neither SACSegmentation nor a user's switch on PCL's
+ * model types can mistake it for one of PCL's models.
  * computeModelCoefficients and countWithinDistance are thread-safe (RANSAC may run them in an OpenMP loop).
  */
 #pragma once
 
 #include "pcl_haptic/geometry/superquadric.h"
 
+#include "pcl_haptic/fitting/superquadric_fit.h"
+
+#include <pcl/sample_consensus/model_types.h>
 #include <pcl/sample_consensus/sac_model.h>
 
 #include <Eigen/Core>
 
 namespace pcl_haptic {
+
+/// The model type of SampleConsensusModelSuperquadric. pcl::SacModel has no fixed underlying type, so only values
+/// in the range of its enumerators' bits are valid (0 .. 31 for PCL 1.13's 0 .. 18; a cast of anything larger,
+/// e.g. 1000, is undefined behaviour and trips -fsanitize=enum). 31 is the largest valid value, no PCL enumerator
+/// now, and the last one PCL would reach by adding models.
+constexpr int kSacModelSuperquadricValue = 31;
+static_assert(pcl::SACMODEL_ELLIPSE3D < kSacModelSuperquadricValue,
+              "PCL's SacModel reached the superquadric's value: pick another unused one");
+constexpr pcl::SacModel SACMODEL_SUPERQUADRIC = static_cast<pcl::SacModel>(kSacModelSuperquadricValue);
 
 /// Number of coefficients of the superquadric SAC model.
 constexpr unsigned kSuperquadricCoefficients = 14;
@@ -44,8 +57,10 @@ class SampleConsensusModelSuperquadric : public pcl::SampleConsensusModel<PointT
   using Ptr = std::shared_ptr<SampleConsensusModelSuperquadric<PointT>>;
   using ConstPtr = std::shared_ptr<const SampleConsensusModelSuperquadric<PointT>>;
 
-  /// Points in a minimal sample (more than the 11 untapered parameters, so the sample fit is overdetermined).
-  static constexpr unsigned kSampleSize = 20;
+  /// Points in a minimal sample: the fewest a superquadric fit accepts (more than the 11 untapered parameters, so
+  /// the sample fit is overdetermined).
+  static constexpr unsigned kSampleSize = static_cast<unsigned>(kMinSuperquadricFitPoints);
+  static_assert(kSampleSize > 11, "the sample fit needs more points than the 11 untapered parameters");
 
   explicit SampleConsensusModelSuperquadric(const PointCloudConstPtr& cloud, bool random = false);
   SampleConsensusModelSuperquadric(const PointCloudConstPtr& cloud, const pcl::Indices& indices, bool random = false);
@@ -64,8 +79,8 @@ class SampleConsensusModelSuperquadric : public pcl::SampleConsensusModel<PointT
                      PointCloud& projected_points, bool copy_data_fields = true) const override;
   bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& model_coefficients,
                             const double threshold) const override;
-  /// pcl::SACMODEL_TORUS: an enum value PCL 1.13 does not implement (see the file comment).
-  pcl::SacModel getModelType() const override { return pcl::SACMODEL_TORUS; }
+  /// SACMODEL_SUPERQUADRIC: none of PCL's model types (see there).
+  pcl::SacModel getModelType() const override { return SACMODEL_SUPERQUADRIC; }
 
  protected:
   using Base::indices_;
@@ -80,13 +95,9 @@ class SampleConsensusModelSuperquadric : public pcl::SampleConsensusModel<PointT
 
  private:
   void initModel();
-  std::vector<Eigen::Vector3d> gather(const pcl::Indices& indices) const;
 };
 
 }  // namespace pcl_haptic
-
-#define PCL_INSTANTIATE_SampleConsensusModelSuperquadric(T) \
-  template class pcl_haptic::SampleConsensusModelSuperquadric<T>;
 
 #ifdef PCL_NO_PRECOMPILE
 #include "pcl_haptic/sample_consensus/impl/sac_model_superquadric.hpp"

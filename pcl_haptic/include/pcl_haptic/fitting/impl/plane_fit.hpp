@@ -1,5 +1,6 @@
 #pragma once
 
+#include "pcl_haptic/common/point_adapter.h"
 #include "pcl_haptic/fitting/plane_fit.h"
 
 #include <pcl/common/point_tests.h>
@@ -12,17 +13,7 @@
 namespace pcl_haptic {
 
 template <typename PointT>
-Eigen::Matrix3Xd PlaneFit<PointT>::gather(const pcl::Indices& indices) const {
-  Eigen::Matrix3Xd points(3, indices.size());
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    const PointT& p = (*input_)[indices[i]];
-    points.col(i) << p.x, p.y, p.z;
-  }
-  return points;
-}
-
-template <typename PointT>
-pcl::Indices PlaneFit<PointT>::ransacInliers() const {
+pcl::Indices PlaneFitter<PointT>::ransacInliers() const {
   auto model = std::make_shared<pcl::SampleConsensusModelPlane<PointT>>(input_, *indices_);
   pcl::RandomSampleConsensus<PointT> ransac(model, ransac_distance_);
   ransac.setMaxIterations(ransac_iterations_);
@@ -35,7 +26,7 @@ pcl::Indices PlaneFit<PointT>::ransacInliers() const {
 }
 
 template <typename PointT>
-void PlaneFit<PointT>::compute(PlaneFitResult& result) {
+void PlaneFitter<PointT>::compute(PlaneFitResult& result) {
   if (!initCompute()) throw PlaneFitError("no input cloud set");
   result = PlaneFitResult{};
   result.indices = *indices_;
@@ -46,7 +37,7 @@ void PlaneFit<PointT>::compute(PlaneFitResult& result) {
   }
   // The PCA of all points first: it rejects too few, coincident and collinear points with a clear message,
   // which RANSAC would only report as "no model".
-  fitPcaPlane(gather(indices), viewpoint_, result);
+  fitPcaPlane(gatherMatrix(*input_, indices), viewpoint_, result);
   pcl::Indices inliers = indices;
   if (ransac_distance_ > 0) {
     result.robust = true;
@@ -54,25 +45,23 @@ void PlaneFit<PointT>::compute(PlaneFitResult& result) {
     if (inliers.size() < 3)
       throw PlaneFitError("RANSAC kept only " + std::to_string(inliers.size()) + " inliers within " +
                           std::to_string(ransac_distance_) + " of a plane");
-    fitPcaPlane(gather(inliers), viewpoint_, result);
+    fitPcaPlane(gatherMatrix(*input_, inliers), viewpoint_, result);
     // RANSAC's plane passes through 3 sampled points; select again around the PCA plane, which is less noisy.
     pcl::Indices reselected;
     for (const auto index : indices) {
-      const PointT& p = (*input_)[index];
-      if (std::abs(result.signedDistance(Eigen::Vector3d(p.x, p.y, p.z))) <= ransac_distance_)
+      if (std::abs(result.signedDistance(toEigen((*input_)[index]))) <= ransac_distance_)
         reselected.push_back(index);
     }
     if (reselected.size() >= 3 && reselected != inliers) {
       inliers.swap(reselected);
-      fitPcaPlane(gather(inliers), viewpoint_, result);
+      fitPcaPlane(gatherMatrix(*input_, inliers), viewpoint_, result);
     }
   }
   std::vector<bool> is_inlier(input_->size(), false);
   for (const auto index : inliers) is_inlier[index] = true;
   result.distances.reserve(indices.size());
   for (const auto index : indices) {
-    const PointT& p = (*input_)[index];
-    result.distances.push_back(result.signedDistance(Eigen::Vector3d(p.x, p.y, p.z)));
+    result.distances.push_back(result.signedDistance(toEigen((*input_)[index])));
     if (!is_inlier[index]) result.outliers.push_back(index);
   }
   result.inliers = std::move(inliers);
@@ -81,4 +70,4 @@ void PlaneFit<PointT>::compute(PlaneFitResult& result) {
 
 }  // namespace pcl_haptic
 
-#define PCL_INSTANTIATE_PlaneFit(T) template class pcl_haptic::PlaneFit<T>;
+#define PCL_INSTANTIATE_PlaneFitter(T) template class pcl_haptic::PlaneFitter<T>;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "pcl_haptic/common/degeneracy.h"
+#include "pcl_haptic/common/point_adapter.h"
 #include "pcl_haptic/fitting/superquadric_fit.h"
 #include "pcl_haptic/fitting/superquadric_refiner.h"
 #include "pcl_haptic/geometry/superquadric_sampling.h"
@@ -34,21 +36,10 @@ void SampleConsensusModelSuperquadric<PointT>::initModel() {
 }
 
 template <typename PointT>
-std::vector<Eigen::Vector3d> SampleConsensusModelSuperquadric<PointT>::gather(const pcl::Indices& indices) const {
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(indices.size());
-  for (const auto i : indices) {
-    const PointT& p = (*input_)[i];
-    out.emplace_back(p.x, p.y, p.z);
-  }
-  return out;
-}
-
-template <typename PointT>
 bool SampleConsensusModelSuperquadric<PointT>::isSampleGood(const pcl::Indices& samples) const {
   if (samples.size() != sample_size_) return false;
   // Enough spread in all three directions: no collinear or coplanar samples.
-  const std::vector<Eigen::Vector3d> pts = gather(samples);
+  const std::vector<Eigen::Vector3d> pts = gatherPoints(*input_, samples);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : pts) {
     if (!p.allFinite()) return false;
@@ -57,8 +48,8 @@ bool SampleConsensusModelSuperquadric<PointT>::isSampleGood(const pcl::Indices& 
   mean /= static_cast<double>(pts.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
-  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
-  return ev[0] > 1e-6 * ev[2] && ev[2] > 0;
+  return degeneracyOf(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues()) ==
+         Degeneracy::none;
 }
 
 template <typename PointT>
@@ -67,11 +58,11 @@ bool SampleConsensusModelSuperquadric<PointT>::computeModelCoefficients(const pc
   if (samples.size() != sample_size_) return false;
   try {
     // Radial least squares from the sample's moments: one start, no taper, no stddev (cheap, thread-safe).
-    SuperquadricFitterOptions options;
+    SuperquadricFitOptions options;
     options.reject_outliers = false;
     options.fit_taper = false;
     options.compute_stddev = false;
-    const SuperquadricFit fit = fitSuperquadric(gather(samples), options);
+    const SuperquadricFitResult fit = fitSuperquadric(gatherPoints(*input_, samples), options);
     model_coefficients = superquadricToCoefficients(fit.model);
   } catch (const std::exception&) {
     return false;  // degenerate sample
@@ -89,8 +80,7 @@ void SampleConsensusModelSuperquadric<PointT>::getDistancesToModel(const Eigen::
   const Superquadric sq = superquadricFromCoefficients(model_coefficients);
   distances.resize(indices_->size());
   for (std::size_t i = 0; i < indices_->size(); ++i) {
-    const PointT& p = (*input_)[(*indices_)[i]];
-    distances[i] = sq.radialDistance(Eigen::Vector3d(p.x, p.y, p.z));
+    distances[i] = sq.radialDistance(toEigen((*input_)[(*indices_)[i]]));
   }
 }
 
@@ -102,8 +92,7 @@ void SampleConsensusModelSuperquadric<PointT>::selectWithinDistance(const Eigen:
   if (!isModelValid(model_coefficients)) return;
   const Superquadric sq = superquadricFromCoefficients(model_coefficients);
   for (const auto i : *indices_) {
-    const PointT& p = (*input_)[i];
-    const double d = sq.radialDistance(Eigen::Vector3d(p.x, p.y, p.z));
+    const double d = sq.radialDistance(toEigen((*input_)[i]));
     if (d < threshold) {
       inliers.push_back(i);
       error_sqr_dists_.push_back(d * d);
@@ -118,8 +107,7 @@ std::size_t SampleConsensusModelSuperquadric<PointT>::countWithinDistance(const 
   const Superquadric sq = superquadricFromCoefficients(model_coefficients);
   std::size_t count = 0;
   for (const auto i : *indices_) {
-    const PointT& p = (*input_)[i];
-    if (sq.radialDistance(Eigen::Vector3d(p.x, p.y, p.z)) < threshold) ++count;
+    if (sq.radialDistance(toEigen((*input_)[i])) < threshold) ++count;
   }
   return count;
 }
@@ -133,8 +121,8 @@ void SampleConsensusModelSuperquadric<PointT>::optimizeModelCoefficients(const p
   SuperquadricRefinerOptions options;
   if (inliers.size() <= static_cast<std::size_t>(superquadricParameterCount(options))) return;
   try {
-    const SuperquadricRefinement r =
-        SuperquadricRefiner(options).refine(gather(inliers), superquadricFromCoefficients(model_coefficients));
+    const SuperquadricRefinementResult r =
+        SuperquadricRefiner(options).refine(gatherPoints(*input_, inliers), superquadricFromCoefficients(model_coefficients));
     optimized_coefficients = superquadricToCoefficients(r.model);
   } catch (const std::exception&) {
     optimized_coefficients = model_coefficients;  // e.g. non-finite inliers: keep the input, as PCL's models do
@@ -152,10 +140,7 @@ void SampleConsensusModelSuperquadric<PointT>::projectPoints(const pcl::Indices&
   }
   const Superquadric sq = superquadricFromCoefficients(model_coefficients);
   auto project = [&sq](const PointT& in, PointT& out) {
-    const Eigen::Vector3d s = projectRadially(sq, Eigen::Vector3d(in.x, in.y, in.z));
-    out.x = static_cast<float>(s.x());
-    out.y = static_cast<float>(s.y());
-    out.z = static_cast<float>(s.z());
+    PointTraits<PointT>::setPosition(out, projectRadially(sq, toEigen(in)));
   };
   if (copy_data_fields) {
     projected_points = *input_;
@@ -179,8 +164,7 @@ bool SampleConsensusModelSuperquadric<PointT>::doSamplesVerifyModel(const std::s
   if (!isModelValid(model_coefficients)) return false;
   const Superquadric sq = superquadricFromCoefficients(model_coefficients);
   for (const auto i : indices) {
-    const PointT& p = (*input_)[i];
-    if (sq.radialDistance(Eigen::Vector3d(p.x, p.y, p.z)) > threshold) return false;
+    if (sq.radialDistance(toEigen((*input_)[i])) > threshold) return false;
   }
   return true;
 }
@@ -193,3 +177,6 @@ bool SampleConsensusModelSuperquadric<PointT>::isModelValid(const Eigen::VectorX
 }
 
 }  // namespace pcl_haptic
+
+#define PCL_INSTANTIATE_SampleConsensusModelSuperquadric(T) \
+  template class pcl_haptic::SampleConsensusModelSuperquadric<T>;
