@@ -6,9 +6,6 @@ set(PCL_HAPTIC_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/io/src/mesh_output.cpp
   ${PROJECT_SOURCE_DIR}/io/src/output_files.cpp
 )
-set(PCL_HAPTIC_FILTER_SOURCES
-  src/filters/outlier_removal.cpp
-)
 set(PCL_HAPTIC_GEOMETRY_SOURCES
   src/geometry/superquadric.cpp
   src/geometry/cube_grid.cpp
@@ -40,7 +37,6 @@ install(FILES ${PROJECT_BINARY_DIR}/include/pcl_haptic/version.h DESTINATION ${C
 
 add_library(pcl_haptic
   ${PCL_HAPTIC_IO_SOURCES}
-  ${PCL_HAPTIC_FILTER_SOURCES}
   ${PCL_HAPTIC_GEOMETRY_SOURCES}
   ${PCL_HAPTIC_FITTING_SOURCES}
   ${PCL_HAPTIC_SAC_SOURCES}

@@ -6,9 +6,7 @@ function(pcl_haptic_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pcl_haptic GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${PCL_HAPTIC_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    PCL_HAPTIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    PCL_HAPTIC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  target_compile_definitions(${name} PRIVATE PCL_HAPTIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -58,3 +56,6 @@ target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}
 pcl_haptic_add_e2e(options)
 pcl_haptic_add_e2e(examples)
 pcl_haptic_add_e2e(sweep)
+# Every templated class with PointXYZL / PointNormal, from the library's instantiations and with PCL_NO_PRECOMPILE.
+pcl_haptic_add_test(test_point_types test_point_types.cpp)
+pcl_haptic_add_test(test_point_types_no_precompile test_point_types_no_precompile.cpp)

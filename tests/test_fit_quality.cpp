@@ -32,16 +32,16 @@ std::string reasons(const FitQuality& q) {
 // A hand-made "fit": the model itself, points exactly on it, all inliers, a threshold of 2 % of the size.
 struct ExactFit {
   std::vector<Eigen::Vector3d> points;
-  SuperquadricFit fit;
+  SuperquadricFitResult fit;
   explicit ExactFit(std::size_t n = 400) {
-    fit.model.size = Eigen::Vector3d(0.04, 0.03, 0.02);
+    fit.model.a = Eigen::Vector3d(0.04, 0.03, 0.02);
     fit.model.epsilon = Eigen::Vector2d(0.5, 0.8);
     fit.model.center = Eigen::Vector3d(0.1, 0.2, 0.02);
     std::mt19937 rng(3);
     points = sampleSurface(fit.model, n, rng);
     fit.inliers.resize(points.size());
     std::iota(fit.inliers.begin(), fit.inliers.end(), 0);
-    fit.threshold = 0.02 * fit.model.size.mean();
+    fit.threshold = 0.02 * fit.model.a.mean();
     fit.rms = 0.3 * fit.threshold;
   }
 };
@@ -60,12 +60,12 @@ TEST(FitQuality, RobustFitsOfTheBenchmarkCloudsAreOk) {
   for (int trial = 0; trial < 5; ++trial) {
     const Superquadric truth = randomSuperquadric(rng);
     SyntheticCloudOptions so;
-    so.noise_sigma = 0.02 * truth.size.mean();
+    so.noise_sigma = 0.02 * truth.a.mean();
     so.outlier_fraction = 0.2;
     const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
-    SuperquadricFitterOptions fo;
+    SuperquadricFitOptions fo;
     fo.seed = static_cast<unsigned>(trial + 1);
-    const SuperquadricFit fit = fitSuperquadric(cloud.points, fo);
+    const SuperquadricFitResult fit = fitSuperquadric(cloud.points, fo);
     const FitQuality q = assessSuperquadricFit(cloud.points, fit);
     EXPECT_TRUE(q.ok) << "trial " << trial << ": " << reasons(q);
   }
@@ -82,12 +82,12 @@ TEST(FitQuality, EachSuperquadricCriterionHasItsReason) {
   }
   {  // rms large against the size
     ExactFit e;
-    e.fit.rms = 0.3 * e.fit.model.size.mean();
+    e.fit.rms = 0.3 * e.fit.model.a.mean();
     EXPECT_TRUE(hasReason(assessSuperquadricFit(e.points, e.fit), "rms"));
   }
   {  // threshold large against the size
     ExactFit e;
-    e.fit.threshold = e.fit.model.size.mean();
+    e.fit.threshold = e.fit.model.a.mean();
     EXPECT_TRUE(hasReason(assessSuperquadricFit(e.points, e.fit), "inlier threshold"));
   }
   {  // points inside the model: every point moved halfway to the centre
@@ -133,7 +133,7 @@ TEST(FitQuality, VolumeFillingCloudIsFlagged) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < 400; ++i) points.emplace_back(0.1 * u(rng), 0.06 * u(rng), 0.04 * u(rng));
-  const SuperquadricFit fit = fitSuperquadric(points, SuperquadricFitterOptions());
+  const SuperquadricFitResult fit = fitSuperquadric(points, SuperquadricFitOptions());
   const FitQuality q = assessSuperquadricFit(points, fit);
   EXPECT_FALSE(q.ok);
   EXPECT_TRUE(hasReason(q, "inside the model")) << reasons(q);
@@ -143,9 +143,9 @@ TEST(FitQuality, FitWithFewerInliersThanAFitNeedsIsAFitError) {
   std::mt19937 rng(2);
   const Superquadric truth = randomSuperquadric(rng);
   SyntheticCloudOptions so;
-  so.noise_sigma = 0.02 * truth.size.mean();
+  so.noise_sigma = 0.02 * truth.a.mean();
   const SyntheticCloud cloud = makeSyntheticCloud(truth, so, rng);
-  SuperquadricFitterOptions fo;
+  SuperquadricFitOptions fo;
   fo.threshold = 1e-9;
   try {
     fitSuperquadric(cloud.points, fo);
@@ -158,7 +158,7 @@ TEST(FitQuality, FitWithFewerInliersThanAFitNeedsIsAFitError) {
 namespace {
 
 PlaneFitResult planeOf(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, double ransac = 0.0) {
-  PlaneFit<pcl::PointXYZ> fit;
+  PlaneFitter<pcl::PointXYZ> fit;
   fit.setInputCloud(cloud);
   fit.setRansacDistanceThreshold(ransac);
   PlaneFitResult plane;

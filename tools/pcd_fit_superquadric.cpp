@@ -5,6 +5,7 @@
 #include "steps.h"
 #include "tool.h"
 
+#include "pcl_haptic/common/point_adapter.h"
 #include "pcl_haptic/fitting/superquadric_fitter.h"
 #include "pcl_haptic/geometry/superquadric_mesh.h"
 #include "pcl_haptic/geometry/superquadric_sampling.h"
@@ -25,16 +26,16 @@ namespace {
 
 using namespace pcl_haptic;
 
-nlohmann::json modelJson(const SuperquadricFit& fit) {
+nlohmann::json modelJson(const SuperquadricFitResult& fit) {
   nlohmann::json m = io::superquadricToJson(fit.model);
   m["class"] = toString(fit.shape);
   return m;
 }
 
-nlohmann::json stddevJson(const SuperquadricFit& fit) {
+nlohmann::json stddevJson(const SuperquadricFitResult& fit) {
   if (!fit.has_stddev) return nullptr;
   nlohmann::json s;
-  s["a"] = io::toJson(fit.stddev.size);
+  s["a"] = io::toJson(fit.stddev.a);
   s["epsilon"] = io::toJson(fit.stddev.epsilon);
   s["taper"] = io::toJson(fit.stddev.taper);
   s["center"] = io::toJson(fit.stddev.center);
@@ -114,22 +115,18 @@ int main(int argc, char** argv) {
     const auto outliers_out = outputs.add("--outliers", outliers_path);
     json.add(outputs);
     outputs.validate();
-    SuperquadricFitterOptions options;
-    options.fit_taper = !no_taper;
-    options.threshold = threshold;
-    options.seed = tool.seed();
-    options.rest_on_support = !float_on_plane;
+    std::optional<Eigen::Vector4d> support_plane;
     if (!plane.empty()) {
       const Eigen::Vector4d p(plane[0], plane[1], plane[2], plane[3]);
       if (!p.allFinite() || !(p.head<3>().norm() > 0))
         throw tools::usageError("--support-plane", "needs a finite, non-zero normal a,b,c");
-      options.support_plane = p;
+      support_plane = p;
     }
 
     tools::Step read_step(tool, "read");
     pcl::PCLPointCloud2 blob;
     io::readPCD(input, blob);
-    const std::string name = input == "-" ? "<stdin>" : input;
+    const std::string name = io::displayName(input);
     // An organised cloud (HEIGHT > 1) is a range image in its sensor's frame: the sensor is at the origin.
     const std::optional<Eigen::Vector3d> sensor =
         blob.height > 1 ? std::optional<Eigen::Vector3d>(Eigen::Vector3d::Zero()) : std::nullopt;
@@ -140,12 +137,17 @@ int main(int argc, char** argv) {
     pcl::fromPCLPointCloud2(blob, *cloud);
     read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");
 
-    SuperquadricFit fit;
+    SuperquadricFitResult fit;
     tools::Step fit_step(tool, "fit");
     try {
-      SuperquadricFitter<pcl::PointXYZ> fitter(options);
+      SuperquadricFitter<pcl::PointXYZ> fitter;
       fitter.setInputCloud(cloud);
-      fit = fitter.fit();
+      fitter.setFitTaper(!no_taper);
+      fitter.setDistanceThreshold(threshold);
+      fitter.setSupportPlane(support_plane);
+      fitter.setRestOnSupport(!float_on_plane);
+      fitter.setSeed(tool.seed());
+      fitter.compute(fit);
     } catch (const FitError& e) {
       throw std::runtime_error(name + ": " + e.what());
     }
@@ -166,20 +168,16 @@ int main(int argc, char** argv) {
     result["outliers"] = fit.outliers.size();
     result["rms"] = fit.rms;
     result["threshold"] = fit.threshold;
-    result["fit_ms"] = fit.timings.total_ms;
+    result["fit_ms"] = fit.fit_ms;
     result["seed"] = tool.seed();
-    if (options.support_plane) result["support_plane"] = io::toJson(*options.support_plane);
-    result["quality"] = tools::reportQuality(tool, assessSuperquadricFit(*cloud, fit, options.support_plane, sensor));
+    if (support_plane) result["support_plane"] = io::toJson(*support_plane);
+    result["quality"] = tools::reportQuality(tool, assessSuperquadricFit(*cloud, fit, support_plane, sensor));
 
     tools::Step write_step(tool, "write");
     const auto encoding = io::parseEncoding(encoding_name);
     outputs.write(surface_out, [&](std::ostream& os) {
       std::mt19937 rng(tool.seed());
-      pcl::PointCloud<pcl::PointXYZ> surface;
-      for (const auto& p : sampleSurface(fit.model, surface_points, rng))
-        surface.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                        static_cast<float>(p.z())));
-      io::writePCD(os, surface, encoding);
+      io::writePCD(os, cloudFromEigen<pcl::PointXYZ>(sampleSurface(fit.model, surface_points, rng)), encoding);
     });
     outputs.write(mesh_out, [&](std::ostream& os) {
       io::writeMesh(os, makeSuperquadricMesh(fit.model, {mesh_resolution, false}), io::meshFormat(mesh_path));
@@ -196,9 +194,9 @@ int main(int argc, char** argv) {
     write_step.done(written.empty() ? "JSON to <stdout>" : written);
 
     std::ostringstream summary;
-    summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.size.transpose()
+    summary << cloud->size() << " points: " << toString(fit.shape) << ", a = " << fit.model.a.transpose()
             << " m, epsilon = " << fit.model.epsilon.transpose() << ", " << fit.inliers.size() << " inliers, rms "
-            << fit.rms << " m, " << fit.timings.total_ms << " ms";
+            << fit.rms << " m, " << fit.fit_ms << " ms";
     tool.info(summary.str());
   });
 }

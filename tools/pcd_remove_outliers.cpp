@@ -3,11 +3,46 @@
 #include "steps.h"
 #include "tool.h"
 
-#include "pcl_haptic/filters/outlier_removal.h"
 #include "pcl_haptic/io/output_files.h"
 #include "pcl_haptic/io/pcd_stream.h"
 
+#include <pcl/filters/radius_outlier_removal.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+
+#include <limits>
 #include <sstream>
+
+namespace {
+
+// PCL's filters on pcl::PCLPointCloud2 decide on x, y, z and keep every other field. Three facts of PCL 1.13 shape
+// this code (pinned by tests/test_outlier_removal.cpp):
+//  - their neighbour counts include the query point itself: mean k = k + 1 averages over k neighbours and
+//    min neighbours = n + 1 requires n others, the meaning of -k and -n (and of the PointXYZ filters);
+//  - filter(Indices&) of the statistical one writes its removed indices out of bounds: use filter(cloud), then
+//    getRemovedIndices() (ascending cloud indices when no indices are set);
+//  - the statistical one refuses a multiplier of 0 as "not set"; the smallest positive double gives the same
+//    threshold, mean + 0 * stddev, exactly.
+struct Split {
+  pcl::Indices kept, removed;
+};
+
+Split split(pcl::FilterIndices<pcl::PCLPointCloud2>& filter, const pcl::PCLPointCloud2& cloud) {
+  Split out;
+  const std::size_t n = std::size_t{cloud.width} * cloud.height;
+  // PCL 1.13's fromPCLPointCloud2 takes &points[0] even of an empty cloud: undefined behaviour (UBSan aborts on it).
+  if (n == 0) return out;
+  filter.setInputCloud(pcl::make_shared<pcl::PCLPointCloud2>(cloud));
+  pcl::PCLPointCloud2 filtered;
+  filter.filter(filtered);
+  out.removed = *filter.getRemovedIndices();
+  std::vector<bool> is_removed(n, false);
+  for (const auto i : out.removed) is_removed[i] = true;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!is_removed[i]) out.kept.push_back(static_cast<pcl::index_t>(i));
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace pcl_haptic;
@@ -59,7 +94,7 @@ int main(int argc, char** argv) {
     const auto removed_out = outputs.add("--removed", removed_path);
     json.add(outputs);
     outputs.validate();
-    const std::string name = io::isStdStream(input) ? "<stdin>" : input;
+    const std::string name = io::displayName(input);
     tools::Step read_step(tool, "read");
     pcl::PCLPointCloud2 cloud;
     io::readPCD(input, cloud);
@@ -69,15 +104,25 @@ int main(int argc, char** argv) {
     read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");
 
     tools::Step filter_step(tool, "filter");
-    const OutlierSplit split = method == "statistical" ? splitStatisticalOutliers(cloud, k, stddev_mult)
-                                                       : splitRadiusOutliers(cloud, radius, min_neighbors);
-    filter_step.done(method + ": " + std::to_string(split.kept.size()) + " kept, " +
-                     std::to_string(split.removed.size()) + " removed");
+    Split parts;
+    if (method == "statistical") {
+      pcl::StatisticalOutlierRemoval<pcl::PCLPointCloud2> filter(/*extract_removed_indices=*/true);
+      filter.setMeanK(k + 1);
+      filter.setStddevMulThresh(stddev_mult > 0 ? stddev_mult : std::numeric_limits<double>::denorm_min());
+      parts = split(filter, cloud);
+    } else {
+      pcl::RadiusOutlierRemoval<pcl::PCLPointCloud2> filter(/*extract_removed_indices=*/true);
+      filter.setRadiusSearch(radius);
+      filter.setMinNeighborsInRadius(min_neighbors + 1);
+      parts = split(filter, cloud);
+    }
+    filter_step.done(method + ": " + std::to_string(parts.kept.size()) + " kept, " +
+                     std::to_string(parts.removed.size()) + " removed");
     nlohmann::json result = tools::makeResult(tool, input);
     result["points"] = cloud.width * cloud.height;
     result["non_finite"] = non_finite;
-    result["kept"] = split.kept.size();
-    result["removed"] = split.removed.size();
+    result["kept"] = parts.kept.size();
+    result["removed"] = parts.removed.size();
     result["method"] = method;
     tools::Step write_step(tool, "write");
     const auto encoding = io::parseEncoding(encoding_name);
@@ -85,14 +130,14 @@ int main(int argc, char** argv) {
       return [&](std::ostream& os) { io::writePCD(os, cloud, indices, encoding); };
     };
     json.write(outputs, result);
-    outputs.write(removed_out, writeSubset(split.removed));
-    outputs.write(kept_out, writeSubset(split.kept));
+    outputs.write(removed_out, writeSubset(parts.removed));
+    outputs.write(kept_out, writeSubset(parts.kept));
     outputs.commit();
     write_step.done((io::isStdStream(output) ? std::string("<stdout>") : output) +
                     (removed_path.empty() ? "" : ", " + removed_path) +
                     (json.path().empty() ? "" : ", " + json.path()));
     std::ostringstream summary;
-    summary << total << " points read, " << split.kept.size() << " kept, " << split.removed.size()
+    summary << total << " points read, " << parts.kept.size() << " kept, " << parts.removed.size()
             << " removed as outliers (" << method << "), " << non_finite << " non-finite dropped";
     tool.info(summary.str());
   });

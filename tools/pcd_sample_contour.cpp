@@ -20,11 +20,6 @@ using namespace pcl_haptic;
 
 Eigen::Vector3d toVector(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
-/// The paper's point counts per shape (contour points, no outliers), the default of -n.
-int paperPointCount(ContourShape shape) {
-  return shape == ContourShape::circle ? 245 : shape == ContourShape::triangle ? 259 : 1387;
-}
-
 nlohmann::json truthJson(const tools::Tool& tool, const ContourSampleOptions& o, const ContourSample& sample,
                          int outliers) {
   const ContourTruth& t = sample.truth;

@@ -28,16 +28,16 @@ int main(int argc, char** argv) {
   pcl::fromPCLPointCloud2(blob, cloud);
   std::vector<Eigen::Vector3d> points;
   for (const auto& p : cloud) points.emplace_back(p.x, p.y, p.z);
-  SuperquadricFitterOptions options;
+  SuperquadricFitOptions options;
   if (argc > 2 && std::string(argv[2]) != "-") {
     Eigen::Vector4d plane;
     if (std::sscanf(argv[2], "%lf,%lf,%lf,%lf", &plane[0], &plane[1], &plane[2], &plane[3]) != 4) return 2;
     options.support_plane = plane;
   }
   if (argc > 3) options.threshold = std::atof(argv[3]);
-  const SuperquadricFit fit = fitSuperquadric(points, options);
+  const SuperquadricFitResult fit = fitSuperquadric(points, options);
   std::printf("%s: %s, a = %.3g %.3g %.3g, %zu / %zu inliers\n  %s\n", argv[1], toString(fit.shape).c_str(),
-              fit.model.size[0], fit.model.size[1], fit.model.size[2], fit.inliers.size(), points.size(),
+              fit.model.a[0], fit.model.a[1], fit.model.a[2], fit.inliers.size(), points.size(),
               toString(measureSuperquadricFit(points, fit, options.support_plane, sensor)).c_str());
   for (const auto& r : assessSuperquadricFit(points, fit, options.support_plane, sensor).reasons)
     std::printf("  - %s\n", r.c_str());

@@ -55,15 +55,15 @@ void FitQuality::fail(std::string reason) {
 
 // ---- superquadric ----
 
-SuperquadricFitMeasures measureSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFit& fit,
+SuperquadricFitMeasures measureSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitResult& fit,
                                                const std::optional<Eigen::Vector4d>& support_plane,
                                                const std::optional<Eigen::Vector3d>& sensor) {
   SuperquadricFitMeasures m;
   m.inlier_fraction = ratio(fit.inliers.size(), fit.inliers.size() + fit.outliers.size());
-  m.size = fit.model.size.mean();
+  m.size = fit.model.a.mean();
   m.relative_rms = fit.rms / m.size;
   m.relative_threshold = std::isfinite(fit.threshold) ? fit.threshold / m.size : 0.0;
-  m.model_half_extent = fit.model.size.maxCoeff() * (1.0 + fit.model.taper.cwiseAbs().maxCoeff());
+  m.model_half_extent = fit.model.a.maxCoeff() * (1.0 + fit.model.taper.cwiseAbs().maxCoeff());
   if (fit.inliers.empty()) return m;
 
   // Where each inlier lies on the ray from the centre: |q| / (distance of the surface along that ray), 1 on the
@@ -115,7 +115,7 @@ std::string toString(const SuperquadricFitMeasures& m) {
   return out;
 }
 
-FitQuality assessSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFit& fit,
+FitQuality assessSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitResult& fit,
                                  const std::optional<Eigen::Vector4d>& support_plane,
                                  const std::optional<Eigen::Vector3d>& sensor) {
   FitQuality q;

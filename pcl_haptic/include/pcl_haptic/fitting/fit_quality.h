@@ -116,7 +116,7 @@ struct SuperquadricFitMeasures {
 /// Measures the fit of `points` (the points that were fitted; fit.inliers / fit.outliers index them). With the
 /// support plane the fit was given (ax + by + cz + d = 0, normal towards the object), the plane criteria too; with
 /// the position of the range sensor that scanned the points (the origin of an organised cloud), the sensor one.
-SuperquadricFitMeasures measureSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFit& fit,
+SuperquadricFitMeasures measureSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitResult& fit,
                                                const std::optional<Eigen::Vector4d>& support_plane = std::nullopt,
                                                const std::optional<Eigen::Vector3d>& sensor = std::nullopt);
 
@@ -124,13 +124,13 @@ SuperquadricFitMeasures measureSuperquadricFit(const std::vector<Eigen::Vector3d
 std::string toString(const SuperquadricFitMeasures& measures);
 
 /// The verdict on those measures; a fit without inliers is never ok.
-FitQuality assessSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFit& fit,
+FitQuality assessSuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitResult& fit,
                                  const std::optional<Eigen::Vector4d>& support_plane = std::nullopt,
                                  const std::optional<Eigen::Vector3d>& sensor = std::nullopt);
 
 /// The same for a PCL cloud (the input of SuperquadricFitter, whose inlier indices refer to it).
 template <typename PointT>
-FitQuality assessSuperquadricFit(const pcl::PointCloud<PointT>& cloud, const SuperquadricFit& fit,
+FitQuality assessSuperquadricFit(const pcl::PointCloud<PointT>& cloud, const SuperquadricFitResult& fit,
                                  const std::optional<Eigen::Vector4d>& support_plane = std::nullopt,
                                  const std::optional<Eigen::Vector3d>& sensor = std::nullopt) {
   std::vector<Eigen::Vector3d> points;
