@@ -15,11 +15,20 @@ option(PCL_HAPTIC_BUILD_TESTS "Build the GoogleTest suite and end-to-end tests" 
 option(PCL_HAPTIC_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(PCL_HAPTIC_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(PCL_HAPTIC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# Static by default: a tool then loads only the shared libraries behind the objects it really uses (the linker drops
+# the rest), which is what keeps its start-up near PCL's own tools (README, "Start-up time"). Shared modules
+# each load all their dependencies.
+option(BUILD_SHARED_LIBS "Build the pcl_haptic modules as shared libraries" OFF)
 
 include(GNUInstallDirs)
 
-# Only the PCL modules we use: pulling all of PCL costs minutes of configure and link time.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus search kdtree features segmentation)
+# Only the PCL modules we use: pulling all of PCL costs minutes of configure and link time. features and
+# segmentation are for one test (tests/test_plane_fit.cpp compares with PCL's own plane segmentation).
+set(PCL_HAPTIC_PCL_COMPONENTS common io filters sample_consensus search kdtree)
+if(PCL_HAPTIC_BUILD_TESTS)
+  list(APPEND PCL_HAPTIC_PCL_COMPONENTS features segmentation)
+endif()
+find_package(PCL 1.13 REQUIRED COMPONENTS ${PCL_HAPTIC_PCL_COMPONENTS})
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.0 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
@@ -37,7 +46,17 @@ endif()
 # Warnings apply to our targets only, never to PCL's or Eigen's headers (they are SYSTEM includes).
 set(PCL_HAPTIC_WARNINGS -Wall -Wextra)
 
+# Installed tools find the shared modules next door, wherever the prefix is moved: bin/../lib ($ORIGIN is the
+# directory of the binary, and of a library for the modules that need each other). Static builds get no RUNPATH:
+# the loader would search it first, in vain, for each of a tool's ~70 shared libraries.
+if(BUILD_SHARED_LIBS)
+  file(RELATIVE_PATH PCL_HAPTIC_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/${PCL_HAPTIC_BIN_TO_LIB}")
+endif()
+
+include(cmake/pcl_hapticModules.cmake)
 add_subdirectory(pcl_haptic)
+pcl_haptic_finish_modules()
 add_subdirectory(tools)
 
 if(PCL_HAPTIC_BUILD_TESTS)
@@ -45,16 +64,10 @@ if(PCL_HAPTIC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# ---- install: headers, library, CMake package (find_package(pcl_haptic)) ----
+# ---- install: headers, CMake package (find_package(pcl_haptic [COMPONENTS ...])) ----
+# The libraries and their <module>Targets.cmake are installed by pcl_haptic_add_module().
 install(DIRECTORY pcl_haptic/include/ io/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
-install(TARGETS pcl_haptic EXPORT pcl_hapticTargets
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(PCL_HAPTIC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_haptic)
-install(EXPORT pcl_hapticTargets NAMESPACE pcl_haptic:: DESTINATION ${PCL_HAPTIC_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/pcl_hapticConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_hapticConfig.cmake INSTALL_DESTINATION ${PCL_HAPTIC_CMAKE_DIR})

@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests: one executable per area, discovered into CTest test by test.
+# Unit tests: one executable per area, discovered into CTest test by test. They link the umbrella target (every
+# module); the tools are where linking only what is needed matters.
 function(pcl_haptic_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pcl_haptic GTest::gtest_main)
@@ -21,6 +22,8 @@ pcl_haptic_add_test(test_surface_distance test_surface_distance.cpp)
 pcl_haptic_add_test(test_superquadric_mesh test_superquadric_mesh.cpp)
 pcl_haptic_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
 pcl_haptic_add_test(test_plane_fit test_plane_fit.cpp)
+# It compares PlaneFit with PCL's own plane segmentation: the only user of these two PCL modules.
+target_link_libraries(test_plane_fit PRIVATE pcl_features pcl_segmentation)
 pcl_haptic_add_test(test_contour_fit test_contour_fit.cpp)
 pcl_haptic_add_test(test_contour_sampler test_contour_sampler.cpp)
 
@@ -29,6 +32,11 @@ function(pcl_haptic_add_e2e name)
   add_test(NAME e2e.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${name}.sh)
   set_tests_properties(e2e.${name} PROPERTIES ENVIRONMENT "PATH=$<TARGET_FILE_DIR:pcd_remove_outliers>:$ENV{PATH};E2E_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" TIMEOUT 300)
 endfunction()
+
+# Each tool loads only the shared libraries its modules need (no timing here: bench_startup measures).
+get_property(pcl_haptic_tools GLOBAL PROPERTY PCL_HAPTIC_TOOLS)
+list(TRANSFORM pcl_haptic_tools REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE pcl_haptic_tool_files)
+add_test(NAME tool_links COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_tool_links.sh ${pcl_haptic_tool_files})
 
 pcl_haptic_add_e2e(remove_outliers)
 pcl_haptic_add_e2e(sample_superquadric)
@@ -48,3 +56,4 @@ pcl_haptic_add_e2e(fit_superquadric)
 # White-box test of the refiner's private cost functions.
 pcl_haptic_add_test(test_superquadric_costs test_superquadric_costs.cpp)
 target_include_directories(test_superquadric_costs PRIVATE ${PROJECT_SOURCE_DIR}/pcl_haptic/src)
+target_link_libraries(test_superquadric_costs PRIVATE Ceres::ceres)   # superquadric_costs.h is Ceres code

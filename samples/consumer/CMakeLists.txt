@@ -1,11 +1,14 @@
 # An application built against the *installed* pcl_haptic package, as a PCL user would:
 #   cmake -S samples/consumer -B build-consumer -DCMAKE_PREFIX_PATH=/where/pcl_haptic/is/installed
 cmake_minimum_required(VERSION 3.16)
-# C as well as C++: PCL's VTK config, pulled in through pcl_haptic's dependencies, needs MPI::MPI_C.
+# C as well as C++: PCL's VTK config, pulled in through pcl_io (the io module's dependency), needs MPI::MPI_C.
 project(consumer C CXX)
 
-find_package(pcl_haptic 0.1 REQUIRED)
+# The modules main.cpp uses, each with the ones it depends on (geometry, common); only their dependencies are
+# searched for (PCL's common io filters sample_consensus search kdtree, Eigen, nlohmann_json; Ceres for a static
+# fitting library).
+find_package(pcl_haptic 0.1 REQUIRED COMPONENTS fitting filters io)
 
 add_executable(consumer main.cpp)
-# One target brings everything: headers, PCL, Eigen and nlohmann_json usage requirements, C++17.
-target_link_libraries(consumer PRIVATE pcl_haptic::pcl_haptic)
+# Each target brings its headers, its dependencies' usage requirements and C++17.
+target_link_libraries(consumer PRIVATE pcl_haptic::fitting pcl_haptic::filters pcl_haptic::io)

@@ -8,3 +8,13 @@ target_compile_options(bench_plane_contours PRIVATE ${PCL_HAPTIC_WARNINGS})
 add_executable(bench_superquadric bench_superquadric.cpp)
 target_link_libraries(bench_superquadric PRIVATE pcl_haptic)
 target_compile_options(bench_superquadric PRIVATE ${PCL_HAPTIC_WARNINGS})
+# Start-up time of every tool against PCL's pcl_convert_pcd_ascii_binary: no library, it runs the tools.
+get_property(pcl_haptic_tools GLOBAL PROPERTY PCL_HAPTIC_TOOLS)
+list(GET pcl_haptic_tools 0 pcl_haptic_first_tool)
+list(JOIN pcl_haptic_tools " " pcl_haptic_tool_names)
+add_executable(bench_startup bench_startup.cpp)
+target_compile_definitions(bench_startup PRIVATE
+  PCL_HAPTIC_TOOLS_DIR="$<TARGET_FILE_DIR:${pcl_haptic_first_tool}>"
+  PCL_HAPTIC_TOOL_NAMES="${pcl_haptic_tool_names}")
+target_compile_options(bench_startup PRIVATE ${PCL_HAPTIC_WARNINGS})
+add_dependencies(bench_startup ${pcl_haptic_tools})

@@ -7,17 +7,20 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # libFuzzer is guided by coverage of the code under test, so the library gets the coverage instrumentation too
-# (fuzzer-no-link), and ASan + UBSan so that a memory error is a finding rather than silent corruption. The library
-# is static: whatever links it in this build dir must link the sanitizer runtimes as well.
+# (fuzzer-no-link), and ASan + UBSan so that a memory error is a finding rather than silent corruption. Every module
+# gets them; whatever links a module in this build dir must link the sanitizer runtimes as well.
 set(PCL_HAPTIC_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-target_compile_options(pcl_haptic PRIVATE ${PCL_HAPTIC_FUZZ_FLAGS})
-target_link_options(pcl_haptic INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
+get_property(pcl_haptic_modules GLOBAL PROPERTY PCL_HAPTIC_COMPILED_MODULES)
+foreach(module IN LISTS pcl_haptic_modules)
+  target_compile_options(${module} PRIVATE ${PCL_HAPTIC_FUZZ_FLAGS})
+  target_link_options(${module} INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
+endforeach()
 
 function(pcl_haptic_add_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${PCL_HAPTIC_WARNINGS} ${PCL_HAPTIC_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${name} PRIVATE pcl_haptic)
+  target_link_libraries(${name} PRIVATE pcl_haptic::io)
 endfunction()
 
 pcl_haptic_add_fuzzer(fuzz_pcd_reader)
