@@ -31,6 +31,8 @@ function(_pcl_haptic_record_component name public private)
   foreach(dep IN LISTS seen)
     if(dep MATCHES "^pcl_haptic::(.+)$")
       list(APPEND modules ${CMAKE_MATCH_1})
+    elseif(dep MATCHES "^FLANN::")
+      list(APPEND pcl_components kdtree)       # PCL's config defines FLANN::FLANN for its kdtree component
     elseif(dep MATCHES "^pcl_(.+)$")
       list(APPEND pcl_components ${CMAKE_MATCH_1})
     elseif(dep MATCHES "^([A-Za-z0-9_]+)::")

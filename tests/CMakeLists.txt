@@ -14,12 +14,15 @@ function(pcl_haptic_add_test name)
 endfunction()
 
 pcl_haptic_add_test(test_pcd_stream test_pcd_stream.cpp)
+target_link_libraries(test_pcd_stream PRIVATE pcl_io)                     # compares with PCL's own PCD reader
 pcl_haptic_add_test(test_outlier_removal test_outlier_removal.cpp)
 pcl_haptic_add_test(test_superquadric_function test_superquadric_function.cpp)
 pcl_haptic_add_test(test_superquadric_sampling test_superquadric_sampling.cpp)
+target_link_libraries(test_superquadric_sampling PRIVATE pcl_kdtree)
 pcl_haptic_add_test(test_synthetic_cloud test_synthetic_cloud.cpp)
 pcl_haptic_add_test(test_surface_distance test_surface_distance.cpp)
 pcl_haptic_add_test(test_superquadric_mesh test_superquadric_mesh.cpp)
+target_link_libraries(test_superquadric_mesh PRIVATE pcl_io pcl_kdtree)   # reads the meshes back with PCL
 pcl_haptic_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
 pcl_haptic_add_test(test_plane_fit test_plane_fit.cpp)
 # It compares PlaneFit with PCL's own plane segmentation: the only user of these two PCL modules.

@@ -1,6 +1,6 @@
 # Benchmark programs: each prints a table that reproduces the numbers in the README.
 add_executable(bench_superquadric_geometry bench_superquadric_geometry.cpp)
-target_link_libraries(bench_superquadric_geometry PRIVATE pcl_haptic)
+target_link_libraries(bench_superquadric_geometry PRIVATE pcl_haptic pcl_kdtree)
 target_compile_options(bench_superquadric_geometry PRIVATE ${PCL_HAPTIC_WARNINGS})
 add_executable(bench_plane_contours bench_plane_contours.cpp)
 target_link_libraries(bench_plane_contours PRIVATE pcl_haptic)
