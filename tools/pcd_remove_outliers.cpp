@@ -9,36 +9,33 @@
 #include <pcl/filters/radius_outlier_removal.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 
-#include <limits>
+#include <pcl/point_types.h>
+
+#include <algorithm>
 #include <sstream>
 
 namespace {
 
-// PCL's filters on pcl::PCLPointCloud2 decide on x, y, z and keep every other field. Three facts of PCL 1.13 shape
-// this code (pinned by tests/test_outlier_removal.cpp):
-//  - their neighbour counts include the query point itself: mean k = k + 1 averages over k neighbours and
-//    min neighbours = n + 1 requires n others, the meaning of -k and -n (and of the PointXYZ filters);
-//  - filter(Indices&) of the statistical one writes its removed indices out of bounds: use filter(cloud), then
-//    getRemovedIndices() (ascending cloud indices when no indices are set);
-//  - the statistical one refuses a multiplier of 0 as "not set"; the smallest positive double gives the same
-//    threshold, mean + 0 * stddev, exactly.
+// PCL's own outlier filters, instantiated for the x, y, z of the cloud: the tool keeps every other field by copying
+// the points at the kept and removed indices. This target is compiled with PCL_NO_PRECOMPILE (tools/CMakeLists.txt):
+// PCL's filter, search and k-d tree templates are compiled in here instead of being called in libpcl_filters, whose
+// load (it and the four PCL libraries it needs are bound symbol by symbol at start-up) made the tool start 1.6x
+// slower than PCL's own tools (bench_startup). The PCLPointCloud2 specialisations live only in that library.
 struct Split {
-  pcl::Indices kept, removed;
+  pcl::Indices kept, removed;  // ascending cloud indices
 };
 
-Split split(pcl::FilterIndices<pcl::PCLPointCloud2>& filter, const pcl::PCLPointCloud2& cloud) {
+Split split(pcl::FilterIndices<pcl::PointXYZ>& filter, const pcl::PCLPointCloud2& cloud) {
   Split out;
-  const std::size_t n = std::size_t{cloud.width} * cloud.height;
   // PCL 1.13's fromPCLPointCloud2 takes &points[0] even of an empty cloud: undefined behaviour (UBSan aborts on it).
-  if (n == 0) return out;
-  filter.setInputCloud(pcl::make_shared<pcl::PCLPointCloud2>(cloud));
-  pcl::PCLPointCloud2 filtered;
-  filter.filter(filtered);
+  if (std::size_t{cloud.width} * cloud.height == 0) return out;
+  auto xyz = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::fromPCLPointCloud2(cloud, *xyz);
+  filter.setInputCloud(xyz);
+  filter.filter(out.kept);
   out.removed = *filter.getRemovedIndices();
-  std::vector<bool> is_removed(n, false);
-  for (const auto i : out.removed) is_removed[i] = true;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!is_removed[i]) out.kept.push_back(static_cast<pcl::index_t>(i));
+  std::sort(out.kept.begin(), out.kept.end());
+  std::sort(out.removed.begin(), out.removed.end());
   return out;
 }
 
@@ -106,14 +103,14 @@ int main(int argc, char** argv) {
     tools::Step filter_step(tool, "filter");
     Split parts;
     if (method == "statistical") {
-      pcl::StatisticalOutlierRemoval<pcl::PCLPointCloud2> filter(/*extract_removed_indices=*/true);
-      filter.setMeanK(k + 1);
-      filter.setStddevMulThresh(stddev_mult > 0 ? stddev_mult : std::numeric_limits<double>::denorm_min());
+      pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter(/*extract_removed_indices=*/true);
+      filter.setMeanK(k);
+      filter.setStddevMulThresh(stddev_mult);
       parts = split(filter, cloud);
     } else {
-      pcl::RadiusOutlierRemoval<pcl::PCLPointCloud2> filter(/*extract_removed_indices=*/true);
+      pcl::RadiusOutlierRemoval<pcl::PointXYZ> filter(/*extract_removed_indices=*/true);
       filter.setRadiusSearch(radius);
-      filter.setMinNeighborsInRadius(min_neighbors + 1);
+      filter.setMinNeighborsInRadius(min_neighbors);
       parts = split(filter, cloud);
     }
     filter_step.done(method + ": " + std::to_string(parts.kept.size()) + " kept, " +

@@ -1,6 +1,6 @@
 # Benchmark programs: each prints a table that reproduces the numbers in the README.
 add_executable(bench_superquadric_geometry bench_superquadric_geometry.cpp)
-target_link_libraries(bench_superquadric_geometry PRIVATE pcl_haptic)
+target_link_libraries(bench_superquadric_geometry PRIVATE pcl_haptic pcl_kdtree)
 target_compile_options(bench_superquadric_geometry PRIVATE ${PCL_HAPTIC_WARNINGS})
 add_executable(bench_plane_contours bench_plane_contours.cpp)
 target_link_libraries(bench_plane_contours PRIVATE pcl_haptic)
@@ -11,3 +11,13 @@ target_compile_options(bench_superquadric PRIVATE ${PCL_HAPTIC_WARNINGS})
 add_executable(measure_fit_quality measure_fit_quality.cpp)
 target_link_libraries(measure_fit_quality PRIVATE pcl_haptic)
 target_compile_options(measure_fit_quality PRIVATE ${PCL_HAPTIC_WARNINGS})
+# Start-up time of every tool against PCL's pcl_convert_pcd_ascii_binary: no library, it runs the tools.
+get_property(pcl_haptic_tools GLOBAL PROPERTY PCL_HAPTIC_TOOLS)
+list(GET pcl_haptic_tools 0 pcl_haptic_first_tool)
+list(JOIN pcl_haptic_tools " " pcl_haptic_tool_names)
+add_executable(bench_startup bench_startup.cpp)
+target_compile_definitions(bench_startup PRIVATE
+  PCL_HAPTIC_TOOLS_DIR="$<TARGET_FILE_DIR:${pcl_haptic_first_tool}>"
+  PCL_HAPTIC_TOOL_NAMES="${pcl_haptic_tool_names}")
+target_compile_options(bench_startup PRIVATE ${PCL_HAPTIC_WARNINGS})
+add_dependencies(bench_startup ${pcl_haptic_tools})

@@ -9,7 +9,7 @@
 # E2E_SOURCE_DIR: the repository (default: two folders up); E2E_TOOLS: the tool names (default: tools/CMakeLists.txt).
 source "$(dirname "$0")/lib.sh"
 SRC=${E2E_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-TOOLS=${E2E_TOOLS:-$(sed -n 's/^pcl_haptic_add_tool(\([a-z_]*\)).*/\1/p' "$SRC/tools/CMakeLists.txt")}
+TOOLS=${E2E_TOOLS:-$(sed -n 's/^pcl_haptic_add_tool(\([a-z_]*\)[ )].*/\1/p' "$SRC/tools/CMakeLists.txt")}
 [ -n "$TOOLS" ] || fail "no tools found in $SRC/tools/CMakeLists.txt"
 TIMEOUT=60
 

@@ -2,6 +2,10 @@
 
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_circle.h>
+// PCL's own templates compiled in here rather than called in libpcl_sample_consensus / libpcl_search: those
+// libraries (and kdtree, octree behind them) are bound symbol by symbol when a tool starts (bench_startup).
+#include <pcl/sample_consensus/impl/ransac.hpp>
+#include <pcl/sample_consensus/impl/sac_model_circle.hpp>
 
 #include <cmath>
 

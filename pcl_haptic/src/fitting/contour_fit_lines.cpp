@@ -5,6 +5,13 @@
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_line.h>
 #include <pcl/search/kdtree.h>
+// PCL's own templates compiled in here rather than called in libpcl_sample_consensus / libpcl_search: those
+// libraries (and kdtree, octree behind them) are bound symbol by symbol when a tool starts (bench_startup).
+#include <pcl/kdtree/impl/kdtree_flann.hpp>
+#include <pcl/sample_consensus/impl/ransac.hpp>
+#include <pcl/sample_consensus/impl/sac_model_line.hpp>
+#include <pcl/search/impl/kdtree.hpp>
+#include <pcl/search/impl/search.hpp>
 
 #include <Eigen/Eigenvalues>
 

@@ -74,6 +74,11 @@ void fitPcaPlane(const Eigen::Matrix3Xd& points, const Eigen::Vector3d& viewpoin
 #ifndef PCL_NO_PRECOMPILE
 #include "pcl_haptic/fitting/impl/plane_fit.hpp"
 
+// PCL's own templates compiled in here rather than called in libpcl_sample_consensus / libpcl_search: those
+// libraries (and kdtree, octree behind them) are bound symbol by symbol when a tool starts (bench_startup).
+#include <pcl/sample_consensus/impl/ransac.hpp>
+#include <pcl/sample_consensus/impl/sac_model_plane.hpp>
+
 #include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
 
