@@ -227,10 +227,10 @@ struct Identity {
   }
 };
 
-Identity identityOfDescriptor(int fd) {
+// An existing file is compared by its inode; a character device (/dev/null, a terminal) is never "the same file".
+Identity identityOfFile(const struct stat& info) {
   Identity id;
-  struct stat info;
-  if (::fstat(fd, &info) != 0 || S_ISCHR(info.st_mode)) {
+  if (S_ISCHR(info.st_mode)) {
     id.comparable = false;
     return id;
   }
@@ -240,20 +240,21 @@ Identity identityOfDescriptor(int fd) {
   return id;
 }
 
-Identity identityOfPath(const std::string& path) {
-  const std::string target = followLinks(path);
-  Identity id;
+Identity identityOfDescriptor(int fd) {
   struct stat info;
-  if (::stat(target.c_str(), &info) == 0) {
-    if (S_ISCHR(info.st_mode)) {
-      id.comparable = false;
-      return id;
-    }
-    id.by_inode = true;
-    id.device = info.st_dev;
-    id.inode = info.st_ino;
+  if (::fstat(fd, &info) != 0) {
+    Identity id;
+    id.comparable = false;
     return id;
   }
+  return identityOfFile(info);
+}
+
+Identity identityOfPath(const std::string& path) {
+  const std::string target = followLinks(path);
+  struct stat info;
+  if (::stat(target.c_str(), &info) == 0) return identityOfFile(info);
+  Identity id;
   // Not there yet: the real path of its directory (which resolves links and "..") plus the name.
   namespace fs = std::filesystem;
   std::error_code error;
