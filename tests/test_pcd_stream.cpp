@@ -564,21 +564,22 @@ TEST(StrictHeader, NothingIsReadPastTheHeaderLimit) {
 
 TEST(PCLConsole, ReadingPrintsNothingOfPCLsOwn) {
   // A bad header made a tool print ~70 lines of PCL's before its one error line; a valid empty cloud or a header
-  // without HEIGHT printed PCL warnings too. PCL's verbosity is left as the caller set it.
+  // without HEIGHT printed PCL warnings too. The reader never changes PCL's verbosity (the application's); at L_INFO,
+  // PCL's default, nothing of PCL's is printed (L_DEBUG would add PCL's own progress lines, as the user asked).
   std::string many_short_rows = "FIELDS x y z\nPOINTS 70\nDATA ascii\n";
   for (int i = 0; i < 70; ++i) many_short_rows += "1 2\n";
   const std::string bad[] = {many_short_rows, "FIELDS x y z\nSIZE 4 4\nPOINTS 1\nDATA ascii\n1 2 3\n",
                              withData(kAsciiHeader, "binary") + "1 2 3\n"};
   const std::string good[] = {"FIELDS x y z\nPOINTS 1\nDATA ascii\n1 2 3\n", xyzPCD(PCDEncoding::binary, 0),
                               xyzPCD(PCDEncoding::binary_compressed, 0), xyzPCD(PCDEncoding::binary_compressed)};
-  pcl::console::setVerbosityLevel(pcl::console::L_DEBUG);
+  pcl::console::setVerbosityLevel(pcl::console::L_INFO);
   testing::internal::CaptureStderr();
   testing::internal::CaptureStdout();
   for (const std::string& input : bad) EXPECT_FALSE(errorOf(input).empty());
   for (const std::string& input : good) EXPECT_EQ(errorOf(input), "");
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string err = testing::internal::GetCapturedStderr();
-  EXPECT_EQ(pcl::console::getVerbosityLevel(), pcl::console::L_DEBUG);
+  EXPECT_EQ(pcl::console::getVerbosityLevel(), pcl::console::L_INFO);
   pcl::console::setVerbosityLevel(pcl::console::L_WARN);
   EXPECT_EQ(err, "");
   EXPECT_EQ(out, "");

@@ -19,7 +19,6 @@
 #include <iostream>
 #include <iterator>
 #include <limits>
-#include <mutex>
 #include <new>
 #include <numeric>
 #include <sstream>
@@ -175,36 +174,6 @@ std::string typeText(std::uint8_t datatype) {
   }
   return "?";
 }
-
-// ---- PCL's console ----
-
-// PCL prints its complaints (and, at L_DEBUG, its progress) through one process-wide verbosity level; it has no
-// per-call switch. This reader refuses every input PCL would complain about with its own message naming the line or
-// byte, before PCL sees it, but PCL still warns about valid input ("No points to read" for an empty cloud), and a
-// tool's stderr must carry only the tool's own line. So PCL is silenced while any reader runs, and the level the
-// caller set is restored when the last one ends, on every path (RAII, also when an exception leaves). Other threads
-// printing through PCL meanwhile are silenced as well: the price of a process-wide switch.
-class QuietPCL {
- public:
-  QuietPCL() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (depth_++ == 0) {
-      saved_ = pcl::console::getVerbosityLevel();
-      pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-    }
-  }
-  ~QuietPCL() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (--depth_ == 0) pcl::console::setVerbosityLevel(saved_);
-  }
-  QuietPCL(const QuietPCL&) = delete;
-  QuietPCL& operator=(const QuietPCL&) = delete;
-
- private:
-  static inline std::mutex mutex_;
-  static inline int depth_ = 0;
-  static inline pcl::console::VERBOSITY_LEVEL saved_ = pcl::console::L_INFO;
-};
 
 // ---- The header ----
 
@@ -620,18 +589,26 @@ void parseBody(const PCDHeader& header, std::string_view body, const std::string
     case PCDEncoding::binary: checkBinaryBody(header, body, name); break;
     case PCDEncoding::binary_compressed: checkCompressedBlock(header, body, name); break;
   }
-  const QuietPCL quiet;
   cloud = pcl::PCLPointCloud2();
   int pcd_version = 0, data_type = 0;
   unsigned int data_idx = 0;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   try {
-    std::istringstream pcl_header(header.forPCL());
+    // PCL prints a warning ("No points to read") for an empty cloud, and its console level is process-wide (the
+    // application's, not ours to change): PCL lays out the fields of a one-point cloud instead, emptied after.
+    PCDHeader layout = header;
+    if (layout.points == 0) layout.points = layout.width = layout.height = 1;
+    std::istringstream pcl_header(layout.forPCL());
     pcl::PCDReader reader;
     if (reader.readHeader(pcl_header, cloud, origin, orientation, pcd_version, data_type, data_idx) < 0 ||
-        cloud.data.size() != header.bodyBytes())
+        cloud.data.size() != layout.bodyBytes())
       fail(name, "PCL refuses the header");  // not expected: everything PCL checks was checked above
+    if (header.points == 0) {
+      cloud.width = header.width;
+      cloud.height = header.height;
+      cloud.data.clear();
+    }
     if (header.data == PCDEncoding::ascii) {
       parseAsciiBody(header, body, name, cloud);
     } else if (header.points > 0) {
