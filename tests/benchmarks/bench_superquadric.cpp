@@ -99,7 +99,7 @@ struct Row {
   QualityTally quality;
 };
 
-Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int trials, unsigned seed) {
+Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int trials, unsigned seed, bool quality) {
   Row row;
   std::mt19937 rng(seed);  // same seed for every method: identical clouds
   for (int t = 0; t < trials; ++t) {
@@ -122,7 +122,7 @@ Row runScenario(const Scenario& sc, const Method& method, std::size_t n, int tri
       row.cpu.push_back(threadCpuMs() - c0);
       row.wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
       score = chamferScore(fit.model, truth);
-      row.quality.add(cloud.points, fit, fo.support_plane, score < 0.05, score);
+      if (quality) row.quality.add(cloud.points, fit, fo.support_plane, score < 0.05, score);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "trial %d (%s): %s\n", t, sc.name, e.what());
     }
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
     for (std::size_t n : {300, 100}) {
       for (const Method& m : methods) {
         if (sc.use_plane && !m.robust) continue;  // the baseline has no plane prior: see the "no plane" row
-        const Row r = runScenario(sc, m, n, trials, seed);
+        const Row r = runScenario(sc, m, n, trials, seed, quality);
         if (quality) quality_rows.push_back(qualityRow(sc, n, m, r.quality));
         std::printf("| %s | %zu | %s | %.1f | %.4f | %.2f | %.2f | %.2f | %.2f |\n", sc.name, n, m.name,
                     100.0 * r.success / r.trials, quantile(r.score, 0.5), quantile(r.wall, 0.5),
