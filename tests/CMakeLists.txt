@@ -25,7 +25,7 @@ pcl_haptic_add_test(test_superquadric_mesh test_superquadric_mesh.cpp)
 target_link_libraries(test_superquadric_mesh PRIVATE pcl_io pcl_kdtree)   # reads the meshes back with PCL
 pcl_haptic_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
 pcl_haptic_add_test(test_plane_fit test_plane_fit.cpp)
-# It compares PlaneFit with PCL's own plane segmentation: the only user of these two PCL modules.
+# It compares PlaneFitter with PCL's own plane segmentation: the only user of these two PCL modules.
 target_link_libraries(test_plane_fit PRIVATE pcl_features pcl_segmentation)
 pcl_haptic_add_test(test_contour_fit test_contour_fit.cpp)
 pcl_haptic_add_test(test_contour_sampler test_contour_sampler.cpp)

@@ -1,5 +1,6 @@
-// pcd_remove_outliers runs PCL's own StatisticalOutlierRemoval / RadiusOutlierRemoval on pcl::PCLPointCloud2 (every
-// field kept). These tests pin the PCL 1.13 behaviour the tool relies on (see tools/pcd_remove_outliers.cpp): the
+// PCL's own StatisticalOutlierRemoval / RadiusOutlierRemoval on pcl::PCLPointCloud2 (every field kept), which a user
+// of the library reaches for first. These tests pin the PCL 1.13 behaviour a caller must know (pcd_remove_outliers
+// runs the templated PointXYZ filters instead, compiled in for start-up time, and copies the fields itself): the
 // neighbour counts of the PCLPointCloud2 filters include the query point, their removed indices are ascending cloud
 // indices, and a statistical multiplier of 0 must be passed as the smallest positive double.
 #include <gtest/gtest.h>

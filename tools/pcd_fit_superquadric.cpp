@@ -133,6 +133,10 @@ int main(int argc, char** argv) {
     const std::size_t total = blob.width * blob.height;
     const std::size_t non_finite = io::removeNonFinitePoints(blob);
     if (non_finite > 0) tool.warn(std::to_string(non_finite) + " non-finite points skipped");
+    // PCL 1.13's fromPCLPointCloud2 takes &points[0] even of an empty cloud: undefined behaviour (UBSan aborts on it).
+    if (std::size_t{blob.width} * blob.height == 0)
+      throw std::runtime_error(name + ": no finite points to fit (" + std::to_string(total) + " read, " +
+                               std::to_string(non_finite) + " non-finite)");
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::fromPCLPointCloud2(blob, *cloud);
     read_step.done(name + ": " + std::to_string(total) + " points, " + std::to_string(non_finite) + " non-finite");

@@ -40,8 +40,7 @@ for cmd in "$S -q -o s.pcd" "$C -q c.pcd" "$P -q plane.pcd" "$F -q box.pcd"; do
   expect_status 1 $cmd >&-
   expect_contains "$T/stderr" "<stdout>: standard output is closed"
 done
-rm -f s.pcd c.pcd
-only_files
+only_files  # the clouds of the runs whose JSON failed were not written either
 for tool in $S $C $P $F $R; do
   expect_status 1 $tool --help > /dev/full
   expect_status 1 $tool --version > /dev/full

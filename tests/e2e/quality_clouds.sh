@@ -1,4 +1,4 @@
-# Clouds a fit must not trust, for the fit-quality tests (sourced by fit_superquadric.sh and fit_plane.sh).
+# Clouds a fit must not trust, for the fit-quality tests (sourced by fit_superquadric_quality.sh and fit_plane_quality.sh).
 # Each writes an ASCII PCD (x y z) to the file named by its last argument; awk's srand makes them deterministic.
 
 # pcd_header WIDTH HEIGHT

@@ -29,7 +29,7 @@ Tool::Tool(std::string name, std::string purpose, std::string example)
   app_.footer("Example:\n  " + example + "\n\nExit status: 0 success, 1 runtime failure, 2 bad options.");
   app_.option_defaults()->always_capture_default();
   app_.set_version_flag("--version", std::string(PCL_HAPTIC_VERSION_STRING));
-  app_.add_flag("-q,--quiet", quiet_, "Print nothing on stderr but errors");
+  app_.add_flag("-q,--quiet", quiet_, "Print nothing on stderr but warnings and errors");
   app_.add_flag("-v,--verbose", verbose_, "Print details of each step on stderr");
 }
 

@@ -424,7 +424,7 @@ SuperquadricFitResult fitSuperquadric(const Points& input, const SuperquadricFit
     if (fit.inliers.size() < kMinSuperquadricFitPoints) {
       char threshold[32];
       std::snprintf(threshold, sizeof threshold, "%.3g", tau * scale);
-      throw FitError("only " + std::to_string(fit.inliers.size()) + " of " + std::to_string(points.size()) +
+      throw SuperquadricFitError("only " + std::to_string(fit.inliers.size()) + " of " + std::to_string(points.size()) +
                      " points lie within the inlier threshold " + threshold + " of the fitted model; a fit needs " +
                      "at least " + std::to_string(kMinSuperquadricFitPoints) + " inliers");
     }

@@ -8,7 +8,7 @@
  * LZF bodies; ASCII bodies are parsed here, value by value, for their line numbers. Every failure throws
  * pcl_haptic::io::InputError (or OutputError) whose message names the input, the place and the problem, e.g.
  * "cloud.pcd: line 14: expected 3 values (x y z), found 2" or "<stdin>: byte offset 4144: a second cloud starts
- * here ...". Reading prints nothing of PCL's own (its verbosity is restored afterwards).
+ * here ...". Reading prints nothing of PCL's own and leaves PCL's verbosity alone.
  */
 #pragma once
 
