@@ -132,7 +132,9 @@ test_json_vocabulary() {
 # Named limits instead of std::bad_alloc (and without the limits, in at most 4 GB, so that a regression fails
 # instead of taking the machine's memory: -k 2000000000 took 15 GB).
 test_named_limits() {
-  ulimit -v 4000000
+  # AddressSanitizer reserves terabytes of address space for its shadow at start-up: no ulimit -v under it (its
+  # allocator reports an absurd request as an error by itself).
+  [ -n "${ASAN_OPTIONS:-}" ] || ulimit -v 4000000
   expect_exit 2 $ss -n 4294967296
   expect_contains stderr "10000000"
   expect_exit 2 $sc -n 4294967296
