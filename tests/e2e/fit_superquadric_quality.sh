@@ -50,14 +50,20 @@ expect_flagged "$T/wedge.json" "$T/stderr" "times the half-extent of its inliers
 # A whole room scan (organised 640 x 480, sensor at the origin): the model is a box of floor and walls seen from
 # inside. The same scan of the box alone (113 203 points) is an object seen from outside: ok. (At 160 x 120 the
 # box's three visible faces are fitted by a 40 m wedge, which the model-extent criterion flags: also right.)
-room_scan "$T/room.pcd"
-expect_exit 0 $F "$T/room.pcd"
-cp "$T/stdout" "$T/room.json"
-[ "$(json "$T/room.json" '.points')" = 307200 ] || fail "room scan points"
-expect_flagged "$T/room.json" "$T/stderr" "turned away from the sensor"
-room_scan "$T/object.pcd" object
-$F -q "$T/object.pcd" > "$T/object.json"
-[ "$(quality_of "$T/object.json")" = true ] || { reasons_of "$T/object.json" >&2; fail "scanned box flagged"; }
+# Under the sanitizers these two fits of 10^5 points take minutes each, past the test's time limit: the release
+# suite runs them; the sanitizer suite checks the fit's memory safety on the smaller clouds above and below.
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+  echo "SKIP: room scans (307 200 points) under the sanitizers: too slow there, covered by the release suite"
+else
+  room_scan "$T/room.pcd"
+  expect_exit 0 $F "$T/room.pcd"
+  cp "$T/stdout" "$T/room.json"
+  [ "$(json "$T/room.json" '.points')" = 307200 ] || fail "room scan points"
+  expect_flagged "$T/room.json" "$T/stderr" "turned away from the sensor"
+  room_scan "$T/object.pcd" object
+  $F -q "$T/object.pcd" > "$T/object.json"
+  [ "$(quality_of "$T/object.json")" = true ] || { reasons_of "$T/object.json" >&2; fail "scanned box flagged"; }
+fi
 
 # No inliers at the given threshold: a runtime failure, no outputs at all (before: exit 0 and "rms 0").
 expect_exit 1 $F "$T/box.pcd" --threshold 1e-9 --mesh "$T/none.vtk" --json "$T/none.json"
